@@ -1,0 +1,68 @@
+#include "apps/commands.hpp"
+
+#include <fmt/format.h>
+
+#include <cstdlib>
+#include <fstream>
+
+#include "cases/pair_sweep.hpp"
+#include "io/config.hpp"
+
+namespace sonodem::app {
+
+namespace fs = std::filesystem;
+
+fs::path source_dir() {
+  if (const char* env = std::getenv("SONODEM_SOURCE_DIR")) return env;
+  return SONODEM_SOURCE_DIR;
+}
+
+int run_python(const fs::path& script, const std::vector<std::string>& args) {
+  std::string cmd = fmt::format("/usr/bin/python3 '{}'", script.string());
+  for (const auto& a : args) cmd += fmt::format(" '{}'", a);
+  const int status = std::system(cmd.c_str());
+  return status == 0 ? 0 : 1;
+}
+
+namespace {
+int run_pair_case(const CaseDef& def, const fs::path& out_dir) {
+  fs::create_directories(out_dir);
+  const fs::path traj = out_dir / "trajectory.csv";
+  std::ofstream out(traj);
+  if (!out) throw ConfigError(fmt::format("cannot write '{}'", traj.string()));
+  out << "t_s,x1_m,y1_m,z1_m,x2_m,y2_m,z2_m,separation_m,angle_deg\n";
+  const PairResult r = run_pair(def, [&](const TrajectorySample& s) {
+    out << fmt::format("{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.6g}\n", s.t, s.x1.x, s.x1.y, s.x1.z,
+                       s.x2.x, s.x2.y, s.x2.z, s.separation, s.angle_deg);
+  });
+  if (r.agglomerated)
+    fmt::print("agglomeration time: {:.3f} ms ({} steps)\n", r.t_agg_s * 1e3, r.steps);
+  else
+    fmt::print("not agglomerated by run.t_end = {} s (final separation {:.2f} um)\n", def.t_end(),
+               r.final_separation_m * 1e6);
+  fmt::print("trajectory: {}\n", traj.string());
+  return 0;
+}
+}  // namespace
+
+int cmd_run(const fs::path& case_file, const fs::path& out_dir, const CommonOptions& opt) {
+  const CaseDef def = load_case(case_file, opt.sets);
+  if (def.is_pair()) return run_pair_case(def, out_dir);
+  throw ConfigError("case.type = \"volume\" is not available in this build yet; accepted: \"pair\"");
+}
+
+int cmd_pairs(const fs::path& config, const fs::path& table, const fs::path& output, const CommonOptions& opt) {
+  const CaseDef base = load_case(config, opt.sets);
+  const CsvTable rows = read_csv(table);
+  const auto cases = pair_cases_from_table(base, rows, table.string());
+  const auto results = run_pair_cases(cases);
+  write_csv(output, pair_results_table(rows, results));
+  return 0;
+}
+
+int cmd_keys() {
+  fmt::print("{}", describe_keys_markdown());
+  return 0;
+}
+
+}  // namespace sonodem::app

@@ -1,0 +1,25 @@
+#pragma once
+// The sub-commands of the sonodem program; each returns the process exit status.
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace sonodem::app {
+
+struct CommonOptions {
+  std::vector<std::string> sets;  // --set key=value, in order
+};
+
+int cmd_run(const std::filesystem::path& case_file, const std::filesystem::path& out_dir, const CommonOptions& opt);
+int cmd_pairs(const std::filesystem::path& config, const std::filesystem::path& table,
+              const std::filesystem::path& output, const CommonOptions& opt);
+int cmd_validate(const std::filesystem::path& out_dir, const std::filesystem::path& case_file,
+                 const std::filesystem::path& table, bool plots);
+int cmd_keys();
+
+// Where the repository's examples/ and scripts/ are (next to the binary's source tree).
+std::filesystem::path source_dir();
+// Runs a plotting script with /usr/bin/python3; returns its exit status.
+int run_python(const std::filesystem::path& script, const std::vector<std::string>& args);
+
+}  // namespace sonodem::app

@@ -1,0 +1,72 @@
+// sonodem: discrete element simulation of acoustic agglomeration (command line).
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+#include <cstdio>
+
+#include "apps/commands.hpp"
+#include "io/case_def.hpp"
+
+int main(int argc, char** argv) {
+  using namespace sonodem::app;
+  namespace fs = std::filesystem;
+  CLI::App app{"sonodem: discrete element simulation of acoustic agglomeration (MODEL.md)"};
+  app.set_version_flag("--version", std::string("sonodem ") + SONODEM_VERSION);
+  app.require_subcommand(1);
+
+  CommonOptions common;
+  auto add_sets = [&](CLI::App* sub) {
+    sub->add_option("--set", common.sets, "Override a case key: --set key=value (repeatable)")
+        ->expected(1)
+        ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  };
+
+  fs::path case_file, out_dir;
+  auto* run = app.add_subcommand("run", "Run one case (pair: prints the agglomeration time, writes the trajectory)");
+  run->add_option("case", case_file, "Case file (TOML)")->required();
+  run->add_option("-o,--output", out_dir, "Output directory (default out/<case file stem>)");
+  add_sets(run);
+
+  fs::path config, table, output;
+  auto* pairs = app.add_subcommand("pairs", "Run a batch of pair cases from a CSV table, in parallel");
+  pairs->add_option("--config", config, "Base pair case (TOML)")->required();
+  pairs->add_option("--table", table, "Rows: f_hz, r_um, theta_deg required; qp optional; others copied")->required();
+  pairs->add_option("--output", output, "Result CSV (input columns + t_agg_ms, agglomerated)")->required();
+  add_sets(pairs);
+
+  fs::path val_dir = "out/validate", val_case, val_table;
+  bool no_plots = false;
+  auto* validate = app.add_subcommand("validate", "Table 1 validation of two-particle agglomeration times (main job)");
+  validate->add_option("-o,--output", val_dir, "Output directory")->capture_default_str();
+  validate->add_option("--case", val_case, "Base case (default examples/gonzalez2003/pairs.toml)");
+  validate->add_option("--table", val_table, "Rows (default examples/gonzalez2003/table1.csv)");
+  validate->add_flag("--no-plots", no_plots, "Skip the PNG plots");
+
+  auto* keys = app.add_subcommand("keys", "List every case key with its type, unit, default and accepted values");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  try {
+    if (*run) {
+      if (out_dir.empty()) out_dir = fs::path("out") / case_file.stem();
+      return cmd_run(case_file, out_dir, common);
+    }
+    if (*pairs) return cmd_pairs(config, table, output, common);
+    if (*validate) {
+      if (val_case.empty()) val_case = source_dir() / "examples/gonzalez2003/pairs.toml";
+      if (val_table.empty()) val_table = source_dir() / "examples/gonzalez2003/table1.csv";
+      return cmd_validate(val_dir, val_case, val_table, !no_plots);
+    }
+    if (*keys) return cmd_keys();
+  } catch (const sonodem::ConfigError& e) {
+    fmt::print(stderr, "sonodem: error: {}\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "sonodem: error: {}\n", e.what());
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,57 @@
+#include "cases/setup.hpp"
+
+#include "physics/body_forces.hpp"
+#include "physics/radiation_pressure.hpp"
+
+namespace sonodem {
+
+Gas make_gas(const CaseDef& def) { return {def.gas.viscosity, def.gas.density, def.gas.sound_speed}; }
+
+AcousticField make_field(const CaseDef& def, const Gas& gas) {
+  AcousticParams p;
+  p.frequency_hz = def.acoustic.frequency;
+  p.u0_m_s = def.acoustic.u0 ? *def.acoustic.u0 : velocity_amplitude_from_spl(*def.acoustic.spl, gas);
+  p.wave = def.acoustic.wave == "standing" ? WaveKind::standing : WaveKind::travelling;
+  p.x0_m = def.acoustic.x0;
+  return AcousticField(p, gas);
+}
+
+TangentialConvention tangential_convention(const CaseDef& def) {
+  return def.wake.tangential == "oseen" ? TangentialConvention::oseen : TangentialConvention::paper;
+}
+
+EffectList make_effects(const CaseDef& def, const Gas& gas, double wake_cutoff_m) {
+  EffectList effects;
+  if (def.body.gravity || def.body.buoyancy)
+    effects.push_back(std::make_unique<BodyForces>(BodyForceParams{def.body.gravity, def.body.buoyancy, def.body.g}, gas));
+  if (def.wake.enabled)
+    effects.push_back(std::make_unique<Wake>(WakeParams{tangential_convention(def), wake_cutoff_m}));
+  if (def.radiation_pressure.enabled) effects.push_back(std::make_unique<RadiationPressure>());
+  return effects;
+}
+
+PhysicsSet make_physics(const CaseDef& def, double wake_cutoff_m) {
+  PhysicsSet ps;
+  ps.gas = make_gas(def);
+  ps.field = make_field(def, ps.gas);
+  ps.drag = Drag::make(def.drag.law == "stokes" ? DragLaw::stokes : DragLaw::oseen, ps.gas);
+  if (def.entrainment.mode == "prescribed") ps.entrainment = {EntrainmentMode::prescribed, def.entrainment.qp.value()};
+  ps.body = {def.body.gravity, def.body.buoyancy, def.body.g};
+  ps.effects = make_effects(def, ps.gas, wake_cutoff_m);
+  return ps;
+}
+
+IntegratorKind integrator_kind(const CaseDef& def) {
+  return def.integrator.scheme == "verlet" ? IntegratorKind::verlet : IntegratorKind::exponential;
+}
+
+Vec3 initial_velocity(const PhysicsSet& ps, double radius_m, double density_kg_m3) {
+  const double tau = relaxation_time(radius_m, density_kg_m3, ps.gas);
+  double a_z = 0.0;  // body acceleration [m/s^2]
+  if (ps.body.gravity) a_z -= ps.body.g;
+  if (ps.body.buoyancy) a_z += ps.gas.density / density_kg_m3 * ps.body.g;
+  const double vx = ps.entrainment.mode == EntrainmentMode::prescribed ? 0.0 : ps.field.lone_particle_velocity(0.0, tau);
+  return {vx, 0.0, tau * a_z};  // tau a_z = -v_settle with both body forces on
+}
+
+}  // namespace sonodem

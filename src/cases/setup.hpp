@@ -1,0 +1,22 @@
+#pragma once
+// Turning a validated CaseDef into the simulation's physics. make_effects() is the one list of
+// registered effects: a new effect is a new file in src/physics/ plus one line there.
+#include "core/integrator.hpp"
+#include "core/physics_set.hpp"
+#include "io/case_def.hpp"
+#include "physics/wake.hpp"
+
+namespace sonodem {
+
+Gas make_gas(const CaseDef& def);
+AcousticField make_field(const CaseDef& def, const Gas& gas);
+EffectList make_effects(const CaseDef& def, const Gas& gas, double wake_cutoff_m);
+PhysicsSet make_physics(const CaseDef& def, double wake_cutoff_m);
+IntegratorKind integrator_kind(const CaseDef& def);
+TangentialConvention tangential_convention(const CaseDef& def);
+
+// Initial velocity of a lone particle on its periodic steady state at t = 0 (MODEL.md 9, 10):
+// the integrated velocity v_int (in prescribed mode the deviation, which starts with settling only).
+Vec3 initial_velocity(const PhysicsSet& physics, double radius_m, double density_kg_m3);
+
+}  // namespace sonodem

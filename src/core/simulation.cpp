@@ -1,0 +1,152 @@
+#include "core/simulation.hpp"
+
+#include <chrono>
+#include <cmath>
+
+namespace sonodem {
+
+namespace {
+class PhaseTimer {
+ public:
+  PhaseTimer(PhaseTimes& t, int phase) : t_(t), phase_(phase), start_(std::chrono::steady_clock::now()) {}
+  ~PhaseTimer() {
+    t_.seconds[phase_] += std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  }
+
+ private:
+  PhaseTimes& t_;
+  int phase_;
+  std::chrono::steady_clock::time_point start_;
+};
+}  // namespace
+
+const char* PhaseTimes::name(int phase) {
+  static const char* names[] = {"neighbours", "forces", "integrate", "contacts", "observers"};
+  return names[phase];
+}
+
+void EffectSums::reset(std::size_t n) {
+  for (auto* v : {&wx, &wy, &wz, &fx, &fy, &fz}) v->assign(n, 0.0);
+  pair_evaluations = 0;
+}
+
+bool AllPairsStrategy::update(Particles& p, const Box&, NeighbourList& list) {
+  if (list.particles() == p.size()) return false;
+  list.build_all_pairs(p.size());
+  return true;
+}
+
+void AllPairsStrategy::after_merge(Particles& p, const Box&, NeighbourList& list, const std::vector<std::uint32_t>&) {
+  list.build_all_pairs(p.size());
+}
+
+Simulation::Simulation(Particles particles, Box box, PhysicsSet physics, IntegratorKind integrator, double dt_s,
+                       std::unique_ptr<NeighbourStrategy> neighbours)
+    : particles_(std::move(particles)),
+      box_(box),
+      physics_(std::move(physics)),
+      integrator_(integrator),
+      dt_(dt_s),
+      strategy_(neighbours ? std::move(neighbours) : std::make_unique<AllPairsStrategy>()) {
+  neighbours_.clear();
+}
+
+Vec3 Simulation::lab_velocity(std::size_t i) const {
+  const double q = physics_.entrainment.frame_factor();
+  return particles_.velocity(i) + Vec3{q * physics_.field.velocity(time()), 0.0, 0.0};
+}
+
+void Simulation::evaluate(double t_field) {
+  Particles& p = particles_;
+  const std::size_t n = p.size();
+  {
+    PhaseTimer timer(times_, PhaseTimes::neighbours);
+    if (strategy_->update(p, box_, neighbours_)) ++counters_.neighbour_builds;
+  }
+  PhaseTimer timer(times_, PhaseTimes::forces);
+  const double u = physics_.field.velocity(t_field);  // u_ac along e_x [m/s]
+  const double q = physics_.entrainment.frame_factor();
+  slip_x_.resize(n); slip_y_.resize(n); slip_z_.resize(n);
+  // Slip relative to the unperturbed field, (1 - q) u_ac - v_int (MODEL.md sections 4 and 5).
+  for (std::size_t j = 0; j < n; ++j) {
+    slip_x_[j] = (1.0 - q) * u - p.vx[j];
+    slip_y_[j] = -p.vy[j];
+    slip_z_[j] = -p.vz[j];
+  }
+  sums_.reset(n);
+  const EffectContext ctx{p, neighbours_, box_, physics_.gas, physics_.drag, physics_.field, t_field, u,
+                          slip_x_, slip_y_, slip_z_};
+  for (const auto& effect : physics_.effects) effect->accumulate(ctx, sums_);
+  counters_.pair_evaluations += sums_.pair_evaluations;
+
+  rates_.resize(n);
+  const double target = physics_.entrainment.target_factor();
+  for (std::size_t i = 0; i < n; ++i) {
+    const double sx = slip_x_[i] + sums_.wx[i], sy = slip_y_[i] + sums_.wy[i], sz = slip_z_[i] + sums_.wz[i];
+    const double slip = std::sqrt(sx * sx + sy * sy + sz * sz);
+    const double inv_mass = 1.0 / p.mass(i);
+    rates_.beta[i] = physics_.drag.coefficient(p.radius[i], slip) * inv_mass;  // C/m [1/s]
+    rates_.ux[i] = target * u + sums_.wx[i];
+    rates_.uy[i] = sums_.wy[i];
+    rates_.uz[i] = sums_.wz[i];
+    rates_.ax[i] = sums_.fx[i] * inv_mass;
+    rates_.ay[i] = sums_.fy[i] * inv_mass;
+    rates_.az[i] = sums_.fz[i] * inv_mass;
+  }
+}
+
+void Simulation::step() {
+  const double t = time();
+  start_.capture(particles_);
+  const double frame_dx = physics_.entrainment.frame_factor() * physics_.field.displacement(t, t + dt_);
+  if (integrator_ == IntegratorKind::exponential) {
+    // Rates from the start-of-step state with u_ac at mid-step (MODEL.md section 7).
+    evaluate(t + 0.5 * dt_);
+    PhaseTimer timer(times_, PhaseTimes::integrate);
+    exponential_step(particles_, rates_, dt_, frame_dx);
+  } else {
+    evaluate(t);
+    {
+      PhaseTimer timer(times_, PhaseTimes::integrate);
+      verlet_kick(particles_, rates_, 0.5 * dt_);
+      verlet_drift(particles_, dt_, frame_dx);
+    }
+    evaluate(t + dt_);
+    PhaseTimer timer(times_, PhaseTimes::integrate);
+    verlet_kick(particles_, rates_, 0.5 * dt_);
+  }
+  ++counters_.steps;
+  resolve_contacts();
+  PhaseTimer timer(times_, PhaseTimes::observers);
+  for (Observer* obs : observers_) obs->on_step(*this);
+}
+
+void Simulation::resolve_contacts() {
+  std::vector<MergeEvent> events;
+  {
+    PhaseTimer timer(times_, PhaseTimes::contacts);
+    auto pairs = find_swept_contacts(start_, particles_, box_);
+    std::vector<std::uint32_t> new_index;
+    // A merged sphere can overlap a third particle: repeat until no overlap is left (MODEL.md 8).
+    while (!pairs.empty()) {
+      auto merged = merge_clusters(particles_, box_, pairs, &new_index);
+      strategy_->after_merge(particles_, box_, neighbours_, new_index);
+      counters_.merges += static_cast<std::int64_t>(merged.size());
+      for (auto& e : merged) events.push_back(std::move(e));
+      pairs = find_overlaps(particles_, box_);
+    }
+  }
+  if (events.empty()) return;
+  PhaseTimer timer(times_, PhaseTimes::observers);
+  for (Observer* obs : observers_) obs->on_merges(*this, events);
+}
+
+void Simulation::run_until(double t_end_s, const std::function<bool(const Simulation&)>& stop) {
+  const auto total = static_cast<std::int64_t>(std::ceil(t_end_s / dt_ - 1e-9));
+  while (counters_.steps < total) {
+    step();
+    if (stop && stop(*this)) break;
+  }
+}
+
+}  // namespace sonodem

@@ -1,0 +1,53 @@
+#pragma once
+// The one interface behind which every additive physical effect sits (MODEL.md sections 3-6).
+// An effect adds, for every particle i, either a gas-velocity perturbation at i (a "flow"
+// effect: the acoustic wake) or a force on i (gravity, buoyancy, mutual radiation pressure).
+// The simulation loop calls each registered effect once per force evaluation; the loops over
+// particles and neighbours live inside the effect, so one virtual call serves all pairs.
+#include <memory>
+#include <string_view>
+#include <vector>
+
+#include "core/box.hpp"
+#include "core/neighbours.hpp"
+#include "core/particles.hpp"
+#include "physics/acoustic_field.hpp"
+#include "physics/drag.hpp"
+#include "physics/gas.hpp"
+
+namespace sonodem {
+
+// What an effect may read during one force evaluation.
+struct EffectContext {
+  const Particles& particles;
+  const NeighbourList& neighbours;
+  const Box& box;
+  const Gas& gas;
+  const Drag& drag;
+  const AcousticField& field;
+  double t_field;  // time at which u_ac is evaluated [s]
+  double u_ac;     // u_ac(t_field) along e_x [m/s]
+  // Slip U_j of each particle relative to the unperturbed acoustic field [m/s] (MODEL.md 5).
+  const std::vector<double>& slip_x;
+  const std::vector<double>& slip_y;
+  const std::vector<double>& slip_z;
+};
+
+// What effects add to, per particle (structure of arrays, zeroed before each evaluation).
+struct EffectSums {
+  std::vector<double> wx, wy, wz;  // gas-velocity perturbation at i [m/s]
+  std::vector<double> fx, fy, fz;  // force on i [N]
+  std::uint64_t pair_evaluations = 0;  // pairs within the cutoff that were evaluated
+  void reset(std::size_t n);
+};
+
+class Effect {
+ public:
+  virtual ~Effect() = default;
+  virtual std::string_view name() const = 0;
+  virtual void accumulate(const EffectContext& ctx, EffectSums& sums) const = 0;
+};
+
+using EffectList = std::vector<std::unique_ptr<Effect>>;
+
+}  // namespace sonodem
