@@ -6,11 +6,16 @@
 namespace sonodem {
 
 namespace {
+// Adds the wall time of a scope to one phase; does nothing when timing is off (reading the clock
+// costs about as much as a whole two-particle step on some virtual machines).
 class PhaseTimer {
  public:
-  PhaseTimer(PhaseTimes& t, int phase) : t_(t), phase_(phase), start_(std::chrono::steady_clock::now()) {}
+  PhaseTimer(PhaseTimes& t, int phase) : t_(t), phase_(phase) {
+    if (t_.enabled) start_ = std::chrono::steady_clock::now();
+  }
   ~PhaseTimer() {
-    t_.seconds[phase_] += std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+    if (t_.enabled)
+      t_.seconds[phase_] += std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
   }
 
  private:

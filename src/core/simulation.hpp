@@ -46,6 +46,7 @@ class Observer {
 struct PhaseTimes {
   enum Phase { neighbours, forces, integrate, contacts, observers, count };
   std::array<double, count> seconds{};
+  bool enabled = false;  // off by default: see PhaseTimer
   static const char* name(int phase);
 };
 
@@ -76,6 +77,7 @@ class Simulation {
   const SimulationCounters& counters() const { return counters_; }
   SimulationCounters& mutable_counters() { return counters_; }
   const PhaseTimes& phase_times() const { return times_; }
+  void enable_timing(bool on) { times_.enabled = on; }
   // Velocity of particle i in the laboratory frame [m/s] (adds the imposed oscillation).
   Vec3 lab_velocity(std::size_t i) const;
   // Rates of the last force evaluation (for diagnostics and tests).

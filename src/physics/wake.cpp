@@ -4,6 +4,10 @@
 
 namespace sonodem {
 
+namespace {
+constexpr std::size_t kParallelThreshold = 256;
+}  // namespace
+
 void Wake::accumulate(const EffectContext& ctx, EffectSums& sums) const {
   const Particles& p = ctx.particles;
   const std::size_t n = p.size();
@@ -24,8 +28,7 @@ void Wake::accumulate(const EffectContext& ctx, EffectSums& sums) const {
 
   // Gather: each i sums its own partners in list order, so the result does not depend on how
   // the rows are split between threads.
-#pragma omp parallel for schedule(static) reduction(+ : evaluated) if (n > 256)
-  for (std::size_t i = 0; i < n; ++i) {
+  auto row = [&](std::size_t i) -> std::uint64_t {
     double wx = 0.0, wy = 0.0, wz = 0.0;
     std::uint64_t count = 0;
     const std::uint32_t kb = nl.begin(i), ke = nl.end(i);
@@ -54,7 +57,15 @@ void Wake::accumulate(const EffectContext& ctx, EffectSums& sums) const {
       count += inside ? 1u : 0u;
     }
     sums.wx[i] += wx; sums.wy[i] += wy; sums.wz[i] += wz;
-    evaluated += count;
+    return count;
+  };
+  // A parallel region costs microseconds even when it runs on one thread: small systems
+  // (pair cases, which run many in parallel) stay serial.
+  if (n >= kParallelThreshold) {
+#pragma omp parallel for schedule(static) reduction(+ : evaluated)
+    for (std::size_t i = 0; i < n; ++i) evaluated += row(i);
+  } else {
+    for (std::size_t i = 0; i < n; ++i) evaluated += row(i);
   }
   sums.pair_evaluations += evaluated;
 }
