@@ -1,1 +1,42 @@
-# tests
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+add_executable(sonodem_unit
+  unit/test_acoustic_field.cpp
+  unit/test_lone_particle.cpp
+  unit/test_wake.cpp
+  unit/test_radiation_pressure.cpp
+  unit/test_contact.cpp
+  unit/test_integrators.cpp
+  unit/test_config.cpp
+  unit/test_stats.cpp
+)
+target_link_libraries(sonodem_unit PRIVATE sonodem_config sonodem_core GTest::gtest_main)
+target_include_directories(sonodem_unit PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(sonodem_unit PRIVATE SONODEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(sonodem_unit DISCOVERY_TIMEOUT 60)
+
+add_executable(sonodem_validation
+  validation/test_table1.cpp
+)
+target_link_libraries(sonodem_validation PRIVATE sonodem_config sonodem_core GTest::gtest_main)
+target_compile_definitions(sonodem_validation PRIVATE SONODEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(sonodem_validation DISCOVERY_TIMEOUT 60)
+
+# The program itself: bad input exits non-zero with a message that names the key.
+set(EX ${PROJECT_SOURCE_DIR}/examples/gonzalez2003/pairs.toml)
+add_test(NAME cli.unknown_key COMMAND sonodem run ${EX} --set acoustic.freq=700)
+set_tests_properties(cli.unknown_key PROPERTIES WILL_FAIL FALSE PASS_REGULAR_EXPRESSION "unknown key 'acoustic.freq'.*did you mean 'acoustic.frequency'")
+add_test(NAME cli.missing_file COMMAND sonodem run ${PROJECT_SOURCE_DIR}/no/such/case.toml)
+set_tests_properties(cli.missing_file PROPERTIES PASS_REGULAR_EXPRESSION "cannot open case file")
+add_test(NAME cli.version COMMAND sonodem --version)
+set_tests_properties(cli.version PROPERTIES PASS_REGULAR_EXPRESSION "sonodem ${PROJECT_VERSION}")
+add_test(NAME cli.exit_status
+  COMMAND ${CMAKE_COMMAND} -DPROG=$<TARGET_FILE:sonodem> -DCASE=${EX} -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_exit_status.cmake)
+add_test(NAME cli.pair_run COMMAND sonodem run ${EX} -o ${CMAKE_CURRENT_BINARY_DIR}/cli_pair_run)
+set_tests_properties(cli.pair_run PROPERTIES PASS_REGULAR_EXPRESSION "agglomeration time: 14\\.6[0-9]+ ms")
+add_test(NAME cli.set_string_without_quotes COMMAND sonodem run ${EX} --set wake.tangential=oseen --set run.t_end=0.02 -o ${CMAKE_CURRENT_BINARY_DIR}/cli_oseen)
+set_tests_properties(cli.set_string_without_quotes PROPERTIES PASS_REGULAR_EXPRESSION "agglomeration time: 14\\.6[0-9]+ ms")
+add_test(NAME cli.pairs_batch
+  COMMAND ${CMAKE_COMMAND} -DPROG=$<TARGET_FILE:sonodem> -DCASE=${EX} -DTABLE=${PROJECT_SOURCE_DIR}/examples/gonzalez2003/table1.csv
+          -DOUT=${CMAKE_CURRENT_BINARY_DIR}/pairs_out.csv -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_pairs.cmake)

@@ -165,6 +165,9 @@ std::string unknown_key_message(std::string_view key) {
     const std::size_t d = edit_distance(key, s.key);
     if (d < best_d) { best_d = d; best = s.key; }
   }
+  if (best.empty() && !key.empty())  // an abbreviation: 'acoustic.freq'
+    for (const auto& s : case_schema())
+      if (s.key.starts_with(key)) { best = s.key; break; }
   return fmt::format("unknown key '{}'{}; `sonodem keys` lists the accepted keys", key,
                      best.empty() ? "" : fmt::format(" (did you mean '{}'?)", best));
 }

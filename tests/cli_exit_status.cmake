@@ -1,0 +1,12 @@
+# Bad input must exit non-zero (2) and name the key, the value and what is accepted.
+execute_process(COMMAND ${PROG} run ${CASE} --set acoustic.frequency=-5 RESULT_VARIABLE rc ERROR_VARIABLE err)
+if(NOT rc EQUAL 2)
+  message(FATAL_ERROR "expected exit status 2, got ${rc}")
+endif()
+if(NOT err MATCHES "acoustic.frequency = -5 is out of range: accepted \\(0, 1e\\+07\\] \\(Hz\\)")
+  message(FATAL_ERROR "unexpected message: ${err}")
+endif()
+execute_process(COMMAND ${PROG} run ${CASE} --set acoustic.spl=136 RESULT_VARIABLE rc ERROR_VARIABLE err)
+if(NOT rc EQUAL 2 OR NOT err MATCHES "acoustic.spl = 136 and acoustic.u0 = 0.44 are both given")
+  message(FATAL_ERROR "SPL and U0 both given: rc=${rc} ${err}")
+endif()

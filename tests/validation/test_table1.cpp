@@ -1,0 +1,66 @@
+// Table 1 of the paper (../shared/data/gonzalez2003_pairs.csv, copied to examples/): the
+// specification's own times t_spec_ms must be reproduced within 5 % with the defaults
+// (paper tangential convention), and the conventions must behave as MODEL.md 5 and 12 say.
+#include <gtest/gtest.h>
+
+#include "cases/pair_sweep.hpp"
+#include "io/config.hpp"
+
+using namespace sonodem;
+
+namespace {
+const std::string kCase = SONODEM_SOURCE_DIR "/examples/gonzalez2003/pairs.toml";
+const std::string kTable = SONODEM_SOURCE_DIR "/examples/gonzalez2003/table1.csv";
+
+std::vector<double> column(const CsvTable& t, const char* name) {
+  std::vector<double> v;
+  for (const auto& row : t.rows) v.push_back(std::stod(row[t.column(name)]));
+  return v;
+}
+std::vector<PairResult> run_all(const std::vector<std::string>& sets) {
+  const CsvTable table = read_csv(kTable);
+  return run_pair_cases(pair_cases_from_table(load_case(kCase, sets), table, kTable));
+}
+}  // namespace
+
+TEST(Table1, PaperConventionWithinFivePercentOfSpecification) {
+  const CsvTable table = read_csv(kTable);
+  const auto spec = column(table, "t_spec_ms");
+  const auto results = run_all({});
+  ASSERT_EQ(results.size(), 20u);
+  for (std::size_t k = 0; k < results.size(); ++k) {
+    ASSERT_TRUE(results[k].agglomerated) << "row " << k + 1;
+    EXPECT_NEAR(results[k].t_agg_s * 1e3, spec[k], 0.05 * spec[k]) << "row " << k + 1;
+  }
+}
+
+TEST(Table1, OseenConventionOnlyAlignedPairsMeet) {
+  const CsvTable table = read_csv(kTable);
+  const auto theta = column(table, "theta_deg");
+  const auto paper = run_all({});
+  const auto oseen = run_all({"wake.tangential=oseen"});
+  for (std::size_t k = 0; k < oseen.size(); ++k) {
+    if (theta[k] == 0.0) {
+      // On the axis the tangential part vanishes: both conventions give the same time.
+      ASSERT_TRUE(oseen[k].agglomerated) << "row " << k + 1;
+      EXPECT_DOUBLE_EQ(oseen[k].t_agg_s, paper[k].t_agg_s) << "row " << k + 1;
+    } else {
+      EXPECT_FALSE(oseen[k].agglomerated) << "row " << k + 1 << ": pairs at an angle rotate side by side";
+    }
+  }
+}
+
+TEST(Table1, PrescribedEntrainmentBracketsThePaperAtLowFrequency) {
+  // MODEL.md 12: at low frequency dynamic entrainment is faster than the paper's DEM, and
+  // prescribed entrainment with the table's q_p is on the other side.
+  const CsvTable table = read_csv(kTable);
+  const auto f = column(table, "f_hz"), paper = column(table, "t_dem_ms");
+  const auto dynamic = run_all({});
+  const auto prescribed = run_all({"entrainment.mode=prescribed", "entrainment.qp=0.5"});
+  for (std::size_t k = 0; k < f.size(); ++k) {
+    if (f[k] > 800.0) continue;
+    ASSERT_TRUE(prescribed[k].agglomerated) << "row " << k + 1;
+    EXPECT_LT(dynamic[k].t_agg_s * 1e3, paper[k]) << "row " << k + 1;
+    EXPECT_GT(prescribed[k].t_agg_s * 1e3, paper[k]) << "row " << k + 1;
+  }
+}
