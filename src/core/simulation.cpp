@@ -103,7 +103,8 @@ void Simulation::evaluate(double t_field) {
 void Simulation::step() {
   const double t = time();
   start_.capture(particles_);
-  const double frame_dx = physics_.entrainment.frame_factor() * physics_.field.displacement(t, t + dt_);
+  const double q = physics_.entrainment.frame_factor();
+  const double frame_dx = q != 0.0 ? q * physics_.field.displacement(t, t + dt_) : 0.0;  // [m]
   if (integrator_ == IntegratorKind::exponential) {
     // Rates from the start-of-step state with u_ac at mid-step (MODEL.md section 7).
     evaluate(t + 0.5 * dt_);
