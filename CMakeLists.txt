@@ -18,7 +18,11 @@ find_package(CLI11 REQUIRED)
 find_package(tomlplusplus REQUIRED)
 find_package(nlohmann_json REQUIRED)
 
-add_compile_options(-Wall -Wextra -Wpedantic)
+option(SONODEM_NATIVE "Compile for this machine's vector units (-march=native)" ON)
+add_compile_options(-Wall -Wextra -Wpedantic -fno-math-errno)
+if(SONODEM_NATIVE)
+  add_compile_options(-march=native)
+endif()
 
 # The physics library: everything except the toml++ parser, which compiles slowly and lives
 # alone in sonodem_config so that editing physics does not recompile it.
@@ -28,6 +32,7 @@ add_library(sonodem_core
   src/physics/wake.cpp
   src/core/particles.cpp
   src/core/neighbours.cpp
+  src/core/verlet_list.cpp
   src/core/contact.cpp
   src/core/integrator.cpp
   src/core/simulation.cpp
@@ -39,6 +44,9 @@ add_library(sonodem_core
   src/cases/stats.cpp
 )
 target_include_directories(sonodem_core PUBLIC src)
+# The wake kernel needs glibc's vector exp (libmvec), which GCC only calls under -ffast-math.
+# The file avoids infinities and NaNs on purpose; reductions run in a fixed order per particle.
+set_source_files_properties(src/physics/wake.cpp PROPERTIES COMPILE_OPTIONS "-ffast-math")
 target_link_libraries(sonodem_core PUBLIC fmt::fmt OpenMP::OpenMP_CXX)
 target_compile_definitions(sonodem_core PUBLIC SONODEM_VERSION="${PROJECT_VERSION}")
 

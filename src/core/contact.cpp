@@ -42,9 +42,11 @@ struct PairTester {
 template <class Fn>
 bool for_each_close_pair(const Particles& p, const Box& box, double reach, Fn&& fn) {
   if (!box.periodic) return false;
-  const int cells = static_cast<int>(std::floor(box.edge / reach));
-  if (cells < 3) return false;
   const std::size_t n = p.size();
+  // Cells at least `reach` wide, and not many more cells than particles.
+  const int max_cells = std::max(3, static_cast<int>(2.0 * std::cbrt(static_cast<double>(n))));
+  const int cells = std::min(max_cells, static_cast<int>(std::floor(box.edge / reach)));
+  if (cells < 3) return false;
   const double inv = cells / box.edge;
   std::vector<std::uint32_t> cell_of(n), head(static_cast<std::size_t>(cells) * cells * cells + 1, 0);
   auto index = [&](int a, int b, int c) { return (static_cast<std::size_t>(a) * cells + b) * cells + c; };
@@ -95,7 +97,15 @@ double max_radius(const Particles& p) {
 
 }  // namespace
 
-std::vector<ContactPair> find_swept_contacts(const StepStart& start, const Particles& p, const Box& box) {
+std::vector<ContactPair> find_swept_contacts(const StepStart& start, const Particles& p, const Box& box,
+                                             const std::vector<ContactPair>* candidates) {
+  if (candidates) {
+    std::vector<ContactPair> out;
+    const PairTester test{start, p, box};
+    for (const ContactPair& c : *candidates)
+      if (test(c.i, c.j)) out.push_back(c);
+    return out;  // candidates are sorted
+  }
   // Only displacement relative to the common motion can bring a pair together.
   const std::size_t n = p.size();
   Vec3 mean;
@@ -109,12 +119,18 @@ std::vector<ContactPair> find_swept_contacts(const StepStart& start, const Parti
   return collect(p, box, reach, PairTester{start, p, box});
 }
 
-std::vector<ContactPair> find_overlaps(const Particles& p, const Box& box) {
+std::vector<ContactPair> find_overlaps(const Particles& p, const Box& box, const std::vector<ContactPair>* candidates) {
   auto test = [&](std::uint32_t i, std::uint32_t j) {
     const Vec3 d = box.minimum_image(p.position(i) - p.position(j));
     const double s = p.radius[i] + p.radius[j];
     return dot(d, d) <= s * s;
   };
+  if (candidates) {
+    std::vector<ContactPair> out;
+    for (const ContactPair& c : *candidates)
+      if (test(c.i, c.j)) out.push_back(c);
+    return out;
+  }
   return collect(p, box, 2.0 * max_radius(p), test);
 }
 
@@ -126,7 +142,7 @@ std::uint32_t find_root(std::vector<std::uint32_t>& parent, std::uint32_t a) {
 }  // namespace
 
 std::vector<MergeEvent> merge_clusters(Particles& p, const Box& box, const std::vector<ContactPair>& pairs,
-                                       std::vector<std::uint32_t>* new_index) {
+                                       MergeMap* map) {
   const std::size_t n = p.size();
   std::vector<std::uint32_t> parent(n);
   std::iota(parent.begin(), parent.end(), 0u);
@@ -170,11 +186,13 @@ std::vector<MergeEvent> merge_clusters(Particles& p, const Box& box, const std::
     p.id[root] = ev.kept_id;
     events.push_back(std::move(ev));
   }
-  if (new_index) {
-    new_index->assign(n, std::numeric_limits<std::uint32_t>::max());
+  if (map) {
+    map->new_index.assign(n, std::numeric_limits<std::uint32_t>::max());
     std::uint32_t next = 0;
     for (std::uint32_t i = 0; i < n; ++i)
-      if (!absorbed[i]) (*new_index)[i] = next++;
+      if (!absorbed[i]) map->new_index[i] = next++;
+    map->survivor.resize(n);
+    for (std::uint32_t i = 0; i < n; ++i) map->survivor[i] = map->new_index[find_root(parent, i)];
   }
   if (!events.empty()) p.remove_flagged(absorbed);
   return events;

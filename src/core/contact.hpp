@@ -24,12 +24,14 @@ struct StepStart {
 };
 
 // All pairs that touch during the step: the start positions in `start`, the end positions
-// (before any wrapping) in `p`. Cell lists in periodic boxes, all pairs in open ones.
-// Sorted by (i, j).
-std::vector<ContactPair> find_swept_contacts(const StepStart& start, const Particles& p, const Box& box);
+// (before any wrapping) in `p`. Cell lists in periodic boxes, all pairs in open ones; or only the
+// given candidate pairs when a neighbour strategy keeps such a list. Sorted by (i, j).
+std::vector<ContactPair> find_swept_contacts(const StepStart& start, const Particles& p, const Box& box,
+                                             const std::vector<ContactPair>* candidates = nullptr);
 
 // Pairs that overlap at the current positions, |x_i - x_j| <= R_i + R_j (minimum image).
-std::vector<ContactPair> find_overlaps(const Particles& p, const Box& box);
+std::vector<ContactPair> find_overlaps(const Particles& p, const Box& box,
+                                       const std::vector<ContactPair>* candidates = nullptr);
 
 struct MergeEvent {
   std::int64_t kept_id;               // lowest persistent id of the cluster
@@ -38,10 +40,17 @@ struct MergeEvent {
   Vec3 position;                      // centre of mass [m], wrapped into the box
 };
 
+// How indices change in a merge: new_index[k] is the new index of particle k, or UINT32_MAX when
+// it was absorbed; survivor[k] is the new index of the particle that now holds k's mass.
+struct MergeMap {
+  std::vector<std::uint32_t> new_index;
+  std::vector<std::uint32_t> survivor;
+};
+
 // Groups the pairs into clusters (union-find) and merges each cluster into one sphere that
 // conserves mass, volume and momentum; removes the absorbed particles, keeping the order of the
-// rest. new_index (optional) receives, for each old index, its new index (or UINT32_MAX).
+// rest.
 std::vector<MergeEvent> merge_clusters(Particles& p, const Box& box, const std::vector<ContactPair>& pairs,
-                                       std::vector<std::uint32_t>* new_index = nullptr);
+                                       MergeMap* map = nullptr);
 
 }  // namespace sonodem

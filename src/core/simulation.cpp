@@ -41,7 +41,7 @@ bool AllPairsStrategy::update(Particles& p, const Box&, NeighbourList& list) {
   return true;
 }
 
-void AllPairsStrategy::after_merge(Particles& p, const Box&, NeighbourList& list, const std::vector<std::uint32_t>&) {
+void AllPairsStrategy::after_merge(Particles& p, const Box&, NeighbourList& list, const MergeMap&) {
   list.build_all_pairs(p.size());
 }
 
@@ -61,13 +61,19 @@ Vec3 Simulation::lab_velocity(std::size_t i) const {
   return particles_.velocity(i) + Vec3{q * physics_.field.velocity(time()), 0.0, 0.0};
 }
 
+void Simulation::update_neighbours() {
+  PhaseTimer timer(times_, PhaseTimes::neighbours);
+  if (strategy_->update(particles_, box_, neighbours_)) ++counters_.neighbour_builds;
+}
+
 void Simulation::evaluate(double t_field) {
+  update_neighbours();
+  evaluate_rates(t_field);
+}
+
+void Simulation::evaluate_rates(double t_field) {
   Particles& p = particles_;
   const std::size_t n = p.size();
-  {
-    PhaseTimer timer(times_, PhaseTimes::neighbours);
-    if (strategy_->update(p, box_, neighbours_)) ++counters_.neighbour_builds;
-  }
   PhaseTimer timer(times_, PhaseTimes::forces);
   const double u = physics_.field.velocity(t_field);  // u_ac along e_x [m/s]
   const double q = physics_.entrainment.frame_factor();
@@ -102,22 +108,23 @@ void Simulation::evaluate(double t_field) {
 
 void Simulation::step() {
   const double t = time();
+  update_neighbours();  // may wrap and reorder the particles: before the start is captured
   start_.capture(particles_);
   const double q = physics_.entrainment.frame_factor();
   const double frame_dx = q != 0.0 ? q * physics_.field.displacement(t, t + dt_) : 0.0;  // [m]
   if (integrator_ == IntegratorKind::exponential) {
     // Rates from the start-of-step state with u_ac at mid-step (MODEL.md section 7).
-    evaluate(t + 0.5 * dt_);
+    evaluate_rates(t + 0.5 * dt_);
     PhaseTimer timer(times_, PhaseTimes::integrate);
     exponential_step(particles_, rates_, dt_, frame_dx);
   } else {
-    evaluate(t);
+    evaluate_rates(t);
     {
       PhaseTimer timer(times_, PhaseTimes::integrate);
       verlet_kick(particles_, rates_, 0.5 * dt_);
       verlet_drift(particles_, dt_, frame_dx);
     }
-    evaluate(t + dt_);
+    evaluate_rates(t + dt_);
     PhaseTimer timer(times_, PhaseTimes::integrate);
     verlet_kick(particles_, rates_, 0.5 * dt_);
   }
@@ -131,15 +138,15 @@ void Simulation::resolve_contacts() {
   std::vector<MergeEvent> events;
   {
     PhaseTimer timer(times_, PhaseTimes::contacts);
-    auto pairs = find_swept_contacts(start_, particles_, box_);
-    std::vector<std::uint32_t> new_index;
+    auto pairs = find_swept_contacts(start_, particles_, box_, strategy_->contact_candidates());
+    MergeMap map;
     // A merged sphere can overlap a third particle: repeat until no overlap is left (MODEL.md 8).
     while (!pairs.empty()) {
-      auto merged = merge_clusters(particles_, box_, pairs, &new_index);
-      strategy_->after_merge(particles_, box_, neighbours_, new_index);
+      auto merged = merge_clusters(particles_, box_, pairs, &map);
+      strategy_->after_merge(particles_, box_, neighbours_, map);
       counters_.merges += static_cast<std::int64_t>(merged.size());
       for (auto& e : merged) events.push_back(std::move(e));
-      pairs = find_overlaps(particles_, box_);
+      pairs = find_overlaps(particles_, box_, strategy_->contact_candidates());
     }
   }
   if (events.empty()) return;

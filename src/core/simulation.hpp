@@ -23,16 +23,17 @@ class NeighbourStrategy {
   virtual ~NeighbourStrategy() = default;
   // Called before every force evaluation; returns true when it rebuilt the list.
   virtual bool update(Particles& p, const Box& box, NeighbourList& list) = 0;
-  // Called after merges; new_index maps old to new indices (UINT32_MAX for removed particles).
-  virtual void after_merge(Particles& p, const Box& box, NeighbourList& list,
-                           const std::vector<std::uint32_t>& new_index) = 0;
+  // Called after merges, with the renumbering of the particles.
+  virtual void after_merge(Particles& p, const Box& box, NeighbourList& list, const MergeMap& map) = 0;
+  // Pairs that may touch before the next rebuild, or nullptr for a search of all close pairs.
+  virtual const std::vector<ContactPair>* contact_candidates() const { return nullptr; }
 };
 
 // Every pair, rebuilt when the particle count changes: for open boxes and few particles.
 class AllPairsStrategy final : public NeighbourStrategy {
  public:
   bool update(Particles& p, const Box& box, NeighbourList& list) override;
-  void after_merge(Particles& p, const Box& box, NeighbourList& list, const std::vector<std::uint32_t>&) override;
+  void after_merge(Particles& p, const Box& box, NeighbourList& list, const MergeMap&) override;
 };
 
 class Observer {
@@ -82,10 +83,15 @@ class Simulation {
   Vec3 lab_velocity(std::size_t i) const;
   // Rates of the last force evaluation (for diagnostics and tests).
   const Rates& rates() const { return rates_; }
-  // Evaluates the rates at the current state with the field at t_field_s, without stepping.
+  // Evaluates the rates at the current state with the field at t_field_s, without stepping
+  // (brings the neighbour list up to date first).
   void evaluate(double t_field_s);
+  NeighbourStrategy& neighbour_strategy() { return *strategy_; }
+  NeighbourList& mutable_neighbour_list() { return neighbours_; }
 
  private:
+  void update_neighbours();
+  void evaluate_rates(double t_field_s);
   void resolve_contacts();
 
   Particles particles_;

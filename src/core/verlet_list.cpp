@@ -1,0 +1,174 @@
+#include "core/verlet_list.hpp"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+#include "core/serialize.hpp"
+
+namespace sonodem {
+
+namespace {
+
+int floor_div(int a, int n) { return a >= 0 ? a / n : -((-a + n - 1) / n); }
+
+struct Grid {
+  int n = 1;          // cells per edge
+  double cell = 0.0;  // cell edge [m]
+  int reach = 1;      // cells to visit on each side
+  std::vector<std::uint32_t> start;  // particles of cell c: start[c] .. start[c+1]-1 (after sorting)
+
+  std::size_t index(int a, int b, int c) const { return (static_cast<std::size_t>(a) * n + b) * n + c; }
+  int coord(double v) const { return std::clamp(static_cast<int>(std::floor(v / cell)), 0, n - 1); }
+};
+
+// One block of rows [i0, i1): wake partners within `wake_r`, contact candidates (j > i) within
+// R_i + R_j + skin, found within `search_r` of i.
+void build_rows(const Particles& p, const Box& box, const Grid& g, double wake_r, double search_r, double skin,
+                std::size_t i0, std::size_t i1, NeighbourList& out, std::vector<ContactPair>& contacts) {
+  const double L = box.edge, wake_r2 = wake_r * wake_r, search_r2 = search_r * search_r;
+  out.clear();
+  for (std::size_t i = i0; i < i1; ++i) {
+    const double xi = p.x[i], yi = p.y[i], zi = p.z[i];
+    const int a = g.coord(xi), b = g.coord(yi), c = g.coord(zi);
+    for (int na = a - g.reach; na <= a + g.reach; ++na) {
+      const int wa = floor_div(na, g.n);
+      const double gx = std::max({0.0, na * g.cell - xi, xi - (na + 1) * g.cell});
+      for (int nb = b - g.reach; nb <= b + g.reach; ++nb) {
+        const int wb = floor_div(nb, g.n);
+        const double gy = std::max({0.0, nb * g.cell - yi, yi - (nb + 1) * g.cell});
+        for (int nc = c - g.reach; nc <= c + g.reach; ++nc) {
+          const double gz = std::max({0.0, nc * g.cell - zi, zi - (nc + 1) * g.cell});
+          if (gx * gx + gy * gy + gz * gz > search_r2) continue;  // the whole cell is too far
+          const int wc = floor_div(nc, g.n);
+          const Vec3 shift{wa * L, wb * L, wc * L};
+          const bool zero_shift = wa == 0 && wb == 0 && wc == 0;
+          const std::size_t cell = g.index(na - wa * g.n, nb - wb * g.n, nc - wc * g.n);
+          for (std::uint32_t j = g.start[cell]; j < g.start[cell + 1]; ++j) {
+            if (zero_shift && j == i) continue;
+            const double dx = xi - p.x[j] - shift.x, dy = yi - p.y[j] - shift.y, dz = zi - p.z[j] - shift.z;
+            const double r2 = dx * dx + dy * dy + dz * dz;
+            if (r2 <= wake_r2) out.add(j, shift);
+            const double contact = p.radius[i] + p.radius[j] + skin;
+            if (j > i && r2 <= contact * contact) contacts.push_back({static_cast<std::uint32_t>(i), j});
+          }
+        }
+      }
+    }
+    out.close_row();
+  }
+}
+
+}  // namespace
+
+void VerletCellStrategy::build(Particles& p, const Box& box, NeighbourList& list) {
+  const std::size_t n = p.size();
+  const double L = box.edge;
+  for (std::size_t i = 0; i < n; ++i) p.set_position(i, box.wrap(p.position(i)));
+  const double r_max = n ? *std::max_element(p.radius.begin(), p.radius.end()) : 0.0;
+  const double wake_r = params_.cutoff_m > 0.0 ? params_.cutoff_m + params_.skin_m : 0.0;
+  const double search_r = std::max(wake_r, 2.0 * r_max + params_.skin_m);
+
+  // Cells about half the search radius wide, and not more cells than particles.
+  Grid g;
+  const int cap = std::max(1, static_cast<int>(std::cbrt(static_cast<double>(n))));
+  g.n = std::clamp(static_cast<int>(std::floor(2.0 * L / search_r)), 1, cap);
+  g.cell = L / g.n;
+  g.reach = static_cast<int>(std::ceil(search_r / g.cell));
+
+  // Sort the particles by cell (stable), so that a cell is a range of indices.
+  std::vector<std::uint32_t> cell_of(n), count(static_cast<std::size_t>(g.n) * g.n * g.n + 1, 0);
+  for (std::size_t i = 0; i < n; ++i) cell_of[i] = static_cast<std::uint32_t>(g.index(g.coord(p.x[i]), g.coord(p.y[i]), g.coord(p.z[i])));
+  for (std::size_t i = 0; i < n; ++i) ++count[cell_of[i] + 1];
+  std::partial_sum(count.begin(), count.end(), count.begin());
+  g.start = count;
+  std::vector<std::uint32_t> order(n);
+  for (std::uint32_t i = 0; i < n; ++i) order[count[cell_of[i]]++] = i;
+  p.permute(order);
+
+  // Rows in blocks, one block per thread, concatenated in order: the list does not depend on the
+  // number of threads.
+  const int threads = n >= 256 ? omp_get_max_threads() : 1;
+  std::vector<NeighbourList> blocks(static_cast<std::size_t>(threads));
+  std::vector<std::vector<ContactPair>> block_contacts(static_cast<std::size_t>(threads));
+#pragma omp parallel for num_threads(threads) schedule(static, 1)
+  for (int t = 0; t < threads; ++t) {
+    const std::size_t i0 = n * static_cast<std::size_t>(t) / threads, i1 = n * static_cast<std::size_t>(t + 1) / threads;
+    build_rows(p, box, g, wake_r, search_r, params_.skin_m, i0, i1, blocks[t], block_contacts[t]);
+  }
+  list.clear();
+  contacts_.clear();
+  for (int t = 0; t < threads; ++t) {
+    list.append_rows(blocks[t]);
+    contacts_.insert(contacts_.end(), block_contacts[t].begin(), block_contacts[t].end());
+  }
+  std::sort(contacts_.begin(), contacts_.end(), [](const ContactPair& a, const ContactPair& b) {
+    return a.i != b.i ? a.i < b.i : a.j < b.j;
+  });
+  contacts_.erase(std::unique(contacts_.begin(), contacts_.end()), contacts_.end());
+
+  ref_x_ = p.x; ref_y_ = p.y; ref_z_ = p.z; ref_r_ = p.radius;
+  built_ = true;
+}
+
+bool VerletCellStrategy::needs_rebuild(const Particles& p) const {
+  const std::size_t n = p.size();
+  if (n == 0) return false;
+  double mx = 0.0, my = 0.0, mz = 0.0;
+  for (std::size_t i = 0; i < n; ++i) { mx += p.x[i] - ref_x_[i]; my += p.y[i] - ref_y_[i]; mz += p.z[i] - ref_z_[i]; }
+  mx /= static_cast<double>(n); my /= static_cast<double>(n); mz /= static_cast<double>(n);
+  double top1 = 0.0, top2 = 0.0, growth = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double dx = p.x[i] - ref_x_[i] - mx, dy = p.y[i] - ref_y_[i] - my, dz = p.z[i] - ref_z_[i] - mz;
+    const double d = std::sqrt(dx * dx + dy * dy + dz * dz);
+    if (d > top1) { top2 = top1; top1 = d; } else if (d > top2) { top2 = d; }
+    growth = std::max(growth, p.radius[i] - ref_r_[i]);
+  }
+  // Any pair's separation changed by at most top1 + top2; contact distances grew by at most
+  // 2 growth. 5 % of the skin is kept for the motion during the coming step (far more than
+  // one step moves at 250 steps per period).
+  return top1 + top2 + 2.0 * growth > 0.95 * params_.skin_m;
+}
+
+bool VerletCellStrategy::update(Particles& p, const Box& box, NeighbourList& list) {
+  if (built_ && list.particles() == p.size() && !needs_rebuild(p)) return false;
+  build(p, box, list);
+  return true;
+}
+
+void VerletCellStrategy::after_merge(Particles&, const Box&, NeighbourList& list, const MergeMap& map) {
+  list.remap(map.new_index);
+  auto compact = [&](std::vector<double>& v) {
+    std::size_t out = 0;
+    for (std::size_t i = 0; i < v.size(); ++i)
+      if (map.new_index[i] != UINT32_MAX) v[out++] = v[i];
+    v.resize(out);
+  };
+  compact(ref_x_); compact(ref_y_); compact(ref_z_); compact(ref_r_);
+  // The merged particle inherits the candidates of every particle it absorbed.
+  for (ContactPair& c : contacts_) {
+    std::uint32_t a = map.survivor[c.i], b = map.survivor[c.j];
+    c = {std::min(a, b), std::max(a, b)};
+  }
+  std::erase_if(contacts_, [](const ContactPair& c) { return c.i == c.j; });
+  std::sort(contacts_.begin(), contacts_.end(), [](const ContactPair& a, const ContactPair& b) {
+    return a.i != b.i ? a.i < b.i : a.j < b.j;
+  });
+  contacts_.erase(std::unique(contacts_.begin(), contacts_.end()), contacts_.end());
+}
+
+void VerletCellStrategy::save(std::ostream& out) const {
+  write_value(out, built_);
+  write_vector(out, ref_x_); write_vector(out, ref_y_); write_vector(out, ref_z_); write_vector(out, ref_r_);
+  write_vector(out, contacts_);
+}
+
+void VerletCellStrategy::load(std::istream& in) {
+  read_value(in, built_);
+  read_vector(in, ref_x_); read_vector(in, ref_y_); read_vector(in, ref_z_); read_vector(in, ref_r_);
+  read_vector(in, contacts_);
+}
+
+}  // namespace sonodem

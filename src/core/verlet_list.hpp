@@ -1,0 +1,47 @@
+#pragma once
+// Verlet neighbour lists built from cell lists, for periodic volumes (issue: 3D volumes).
+//
+// At a build, positions are wrapped into the box and the particles are sorted by cell, so that
+// the partners of a particle come as long runs of consecutive indices. The list holds every
+// image of every particle within r_c + skin (all images when r_c > L/2), and a contact list holds
+// the pairs within R_i + R_j + skin. Because all particles oscillate together with the gas, the
+// rebuild test uses each particle's displacement since the build minus the mean displacement:
+// the list stays valid while the two largest such deviations, plus one step of motion and the
+// radius growth by merges, stay below the skin.
+#include <iosfwd>
+
+#include "core/simulation.hpp"
+
+namespace sonodem {
+
+struct VerletParams {
+  double cutoff_m = 0.0;  // r_c [m]
+  double skin_m = 0.0;    // [m]
+};
+
+class VerletCellStrategy final : public NeighbourStrategy {
+ public:
+  explicit VerletCellStrategy(const VerletParams& p) : params_(p) {}
+
+  bool update(Particles& p, const Box& box, NeighbourList& list) override;
+  void after_merge(Particles& p, const Box& box, NeighbourList& list, const MergeMap& map) override;
+  const std::vector<ContactPair>* contact_candidates() const override { return &contacts_; }
+
+  const VerletParams& params() const { return params_; }
+  // Builds unconditionally (also used by tests against the brute-force list).
+  void build(Particles& p, const Box& box, NeighbourList& list);
+
+  void save(std::ostream& out) const;
+  void load(std::istream& in);
+
+ private:
+  bool needs_rebuild(const Particles& p) const;
+
+  VerletParams params_;
+  bool built_ = false;
+  std::vector<double> ref_x_, ref_y_, ref_z_;  // positions at the last build [m]
+  std::vector<double> ref_r_;                  // radii at the last build [m]
+  std::vector<ContactPair> contacts_;
+};
+
+}  // namespace sonodem
