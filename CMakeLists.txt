@@ -38,16 +38,22 @@ add_library(sonodem_core
   src/core/simulation.cpp
   src/io/csv.cpp
   src/io/case_def.cpp
+  src/io/volume_outputs.cpp
+  src/io/checkpoint.cpp
+  src/io/run_info.cpp
   src/cases/setup.cpp
   src/cases/pair.cpp
   src/cases/pair_sweep.cpp
+  src/cases/volume.cpp
+  src/cases/volume_run.cpp
+  src/io/progress.cpp
   src/cases/stats.cpp
 )
 target_include_directories(sonodem_core PUBLIC src)
 # The wake kernel needs glibc's vector exp (libmvec), which GCC only calls under -ffast-math.
 # The file avoids infinities and NaNs on purpose; reductions run in a fixed order per particle.
 set_source_files_properties(src/physics/wake.cpp PROPERTIES COMPILE_OPTIONS "-ffast-math")
-target_link_libraries(sonodem_core PUBLIC fmt::fmt OpenMP::OpenMP_CXX)
+target_link_libraries(sonodem_core PUBLIC fmt::fmt OpenMP::OpenMP_CXX PRIVATE nlohmann_json::nlohmann_json)
 target_compile_definitions(sonodem_core PUBLIC SONODEM_VERSION="${PROJECT_VERSION}")
 
 add_library(sonodem_config src/io/config.cpp)

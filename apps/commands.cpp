@@ -6,6 +6,7 @@
 #include <fstream>
 
 #include "cases/pair_sweep.hpp"
+#include "cases/volume_run.hpp"
 #include "io/config.hpp"
 
 namespace sonodem::app {
@@ -48,7 +49,25 @@ int run_pair_case(const CaseDef& def, const fs::path& out_dir) {
 int cmd_run(const fs::path& case_file, const fs::path& out_dir, const CommonOptions& opt) {
   const CaseDef def = load_case(case_file, opt.sets);
   if (def.is_pair()) return run_pair_case(def, out_dir);
-  throw ConfigError("case.type = \"volume\" is not available in this build yet; accepted: \"pair\"");
+  return run_volume(def, {out_dir, opt.quiet, opt.interrupt_at_step});
+}
+
+int cmd_resume(const fs::path& dir, const CommonOptions& opt) {
+  if (!fs::exists(dir / "checkpoint.bin"))
+    throw ConfigError(fmt::format("'{}' holds no checkpoint.bin: not a volume run directory", dir.string()));
+  const CaseDef def = load_case(dir / "case.toml");
+  return resume_volume(def, {dir, opt.quiet, opt.interrupt_at_step});
+}
+
+int cmd_plot(const fs::path& dir) {
+  if (!fs::exists(dir / "timeseries.csv"))
+    throw ConfigError(fmt::format("'{}' holds no timeseries.csv: not a volume run directory", dir.string()));
+  if (run_python(source_dir() / "scripts/plot_volume.py", {dir.string()}) != 0) {
+    fmt::print(stderr, "sonodem: error: plotting failed (needs /usr/bin/python3 with matplotlib)\n");
+    return 1;
+  }
+  fmt::print("plots: {}, {}\n", (dir / "n_over_n0.png").string(), (dir / "size_distribution.png").string());
+  return 0;
 }
 
 int cmd_pairs(const fs::path& config, const fs::path& table, const fs::path& output, const CommonOptions& opt) {

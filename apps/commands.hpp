@@ -1,5 +1,6 @@
 #pragma once
 // The sub-commands of the sonodem program; each returns the process exit status.
+#include <cstdint>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -8,6 +9,8 @@ namespace sonodem::app {
 
 struct CommonOptions {
   std::vector<std::string> sets;  // --set key=value, in order
+  bool quiet = false;             // no progress line or timing table
+  std::int64_t interrupt_at_step = -1;  // testing hook: act as if SIGINT came after this step
 };
 
 int cmd_run(const std::filesystem::path& case_file, const std::filesystem::path& out_dir, const CommonOptions& opt);
@@ -16,6 +19,8 @@ int cmd_pairs(const std::filesystem::path& config, const std::filesystem::path& 
 int cmd_validate(const std::filesystem::path& out_dir, const std::filesystem::path& case_file,
                  const std::filesystem::path& table, bool plots);
 int cmd_keys();
+int cmd_resume(const std::filesystem::path& dir, const CommonOptions& opt);
+int cmd_plot(const std::filesystem::path& dir);
 
 // Where the repository's examples/ and scripts/ are (next to the binary's source tree).
 std::filesystem::path source_dir();

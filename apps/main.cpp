@@ -22,10 +22,23 @@ int main(int argc, char** argv) {
   };
 
   fs::path case_file, out_dir;
-  auto* run = app.add_subcommand("run", "Run one case (pair: prints the agglomeration time, writes the trajectory)");
+  auto add_run_flags = [&](CLI::App* sub) {
+    sub->add_flag("-q,--quiet", common.quiet, "No progress line or timing table");
+    sub->add_option("--interrupt-at-step", common.interrupt_at_step, "Testing: act as if SIGINT came after this step")
+        ->group("");  // hidden
+  };
+  auto* run = app.add_subcommand("run", "Run one case (pair: agglomeration time and trajectory; volume: a run directory)");
   run->add_option("case", case_file, "Case file (TOML)")->required();
   run->add_option("-o,--output", out_dir, "Output directory (default out/<case file stem>)");
   add_sets(run);
+  add_run_flags(run);
+
+  fs::path resume_dir, plot_dir;
+  auto* resume = app.add_subcommand("resume", "Continue an interrupted volume run from its checkpoint");
+  resume->add_option("dir", resume_dir, "Run directory")->required();
+  add_run_flags(resume);
+  auto* plot = app.add_subcommand("plot", "Plot N/N0(t) and the size distribution of a volume run (PNG)");
+  plot->add_option("dir", plot_dir, "Run directory")->required();
 
   fs::path config, table, output;
   auto* pairs = app.add_subcommand("pairs", "Run a batch of pair cases from a CSV table, in parallel");
@@ -61,6 +74,8 @@ int main(int argc, char** argv) {
       return cmd_validate(val_dir, val_case, val_table, !no_plots);
     }
     if (*keys) return cmd_keys();
+    if (*resume) return cmd_resume(resume_dir, common);
+    if (*plot) return cmd_plot(plot_dir);
   } catch (const sonodem::ConfigError& e) {
     fmt::print(stderr, "sonodem: error: {}\n", e.what());
     return 2;

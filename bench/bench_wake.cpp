@@ -41,3 +41,48 @@ static void BM_WakeKernelAllPairs(benchmark::State& state) {
                                                  benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_WakeKernelAllPairs)->Arg(256)->Arg(1024)->Unit(benchmark::kMicrosecond);
+
+// The bare kernel on contiguous partner data (no gathers, no list): the ceiling for the step.
+static void BM_WakeKernelContiguous(benchmark::State& state) {
+  const int n = 354;  // partners per particle of the 333-particle a = 720 case
+  std::mt19937_64 rng(4);
+  std::uniform_real_distribution<double> u(-0.6e-3, 0.6e-3), e(-1.0, 1.0);
+  std::vector<double> dx(n), dy(n), dz(n), ux(n), uy(n), uz(n), k(n), a0(n);
+  const Drag drag = Drag::make(DragLaw::oseen, Gas{});
+  for (int q = 0; q < n; ++q) {
+    dx[q] = u(rng); dy[q] = u(rng); dz[q] = u(rng);
+    const WakeSource s = make_wake_source({0.2 * e(rng), 0.01 * e(rng), 0.01 * e(rng)}, 0.8e-6, drag);
+    ux[q] = s.e_u.x; uy[q] = s.e_u.y; uz[q] = s.e_u.z; k[q] = s.k; a0[q] = s.a0;
+  }
+  const double sigma = -1.0, rc2 = 0.576e-3 * 0.576e-3;
+  std::uint64_t inside_total = 0;
+  double shift = 0.0;
+  for (auto _ : state) {
+    double wx = 0.0, wy = 0.0, wz = 0.0;
+    std::uint64_t inside_n = 0;
+    shift += 1e-12;
+#pragma omp simd reduction(+ : wx, wy, wz, inside_n)
+    for (int q = 0; q < n; ++q) {
+      const double x = dx[q] + shift, y = dy[q], z = dz[q];
+      const double r2 = x * x + y * y + z * z;
+      const bool inside = r2 <= rc2;
+      const double rr = std::sqrt(r2);
+      const double inv_r = inside ? 1.0 / rr : 0.0;
+      const double c = (x * ux[q] + y * uy[q] + z * uz[q]) * inv_r;
+      const double kr = k[q] * rr, a = kr * (1.0 - c), ex = std::exp(-a);
+      const double ome = a < 1e-3 ? a * (1.0 - a * (0.5 - a * (1.0 / 6.0 - a * (1.0 / 24.0 - a / 120.0)))) : 1.0 - ex;
+      const double aq = inside ? a0[q] : 0.0;
+      const double w_r = aq * inv_r * inv_r * (ome - ex * kr * (1.0 + c)), w_t = sigma * aq * k[q] * ex * inv_r;
+      const double radial = (w_r + w_t * c) * inv_r;
+      wx += radial * x - w_t * ux[q];
+      wy += radial * y - w_t * uy[q];
+      wz += radial * z - w_t * uz[q];
+      inside_n += inside ? 1u : 0u;
+    }
+    inside_total += inside_n;
+    benchmark::DoNotOptimize(wx + wy + wz);
+  }
+  state.counters["pairs/s"] = benchmark::Counter(static_cast<double>(inside_total), benchmark::Counter::kIsRate);
+  state.counters["entries/s"] = benchmark::Counter(static_cast<double>(state.iterations()) * n, benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_WakeKernelContiguous);

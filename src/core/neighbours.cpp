@@ -9,33 +9,13 @@ namespace sonodem {
 
 void NeighbourList::clear() {
   start_.assign(1, 0);
-  first_.clear(); count_.clear(); sx_.clear(); sy_.clear(); sz_.clear();
-}
-
-void NeighbourList::add(std::uint32_t j, const Vec3& shift) {
-  const std::size_t r = first_.size();
-  if (r > start_.back() && first_[r - 1] + count_[r - 1] == j && sx_[r - 1] == shift.x && sy_[r - 1] == shift.y &&
-      sz_[r - 1] == shift.z) {
-    ++count_[r - 1];
-    return;
-  }
-  first_.push_back(j); count_.push_back(1);
-  sx_.push_back(shift.x); sy_.push_back(shift.y); sz_.push_back(shift.z);
-}
-
-void NeighbourList::close_row() { start_.push_back(static_cast<std::uint32_t>(first_.size())); }
-
-std::uint64_t NeighbourList::entries() const {
-  std::uint64_t n = 0;
-  for (std::uint32_t c : count_) n += c;
-  return n;
+  partner_.clear(); sx_.clear(); sy_.clear(); sz_.clear();
 }
 
 void NeighbourList::append_rows(const NeighbourList& other) {
-  const auto offset = static_cast<std::uint32_t>(first_.size());
+  const auto offset = static_cast<std::uint32_t>(partner_.size());
   for (std::size_t i = 1; i < other.start_.size(); ++i) start_.push_back(other.start_[i] + offset);
-  first_.insert(first_.end(), other.first_.begin(), other.first_.end());
-  count_.insert(count_.end(), other.count_.begin(), other.count_.end());
+  partner_.insert(partner_.end(), other.partner_.begin(), other.partner_.end());
   sx_.insert(sx_.end(), other.sx_.begin(), other.sx_.end());
   sy_.insert(sy_.end(), other.sy_.begin(), other.sy_.end());
   sz_.insert(sz_.end(), other.sz_.begin(), other.sz_.end());
@@ -43,24 +23,20 @@ void NeighbourList::append_rows(const NeighbourList& other) {
 
 void NeighbourList::remap(const std::vector<std::uint32_t>& new_index) {
   constexpr auto gone = std::numeric_limits<std::uint32_t>::max();
-  NeighbourList out;
+  std::size_t out = 0;
+  std::vector<std::uint32_t> start{0};
   for (std::size_t i = 0; i + 1 < start_.size(); ++i) {
     if (new_index[i] == gone) continue;
-    for (std::uint32_t r = start_[i]; r < start_[i + 1]; ++r) {
-      // Compaction keeps order, so the survivors of a run stay consecutive.
-      std::uint32_t first = gone, count = 0;
-      for (std::uint32_t j = first_[r]; j < first_[r] + count_[r]; ++j)
-        if (new_index[j] != gone) {
-          if (first == gone) first = new_index[j];
-          ++count;
-        }
-      if (count == 0) continue;
-      out.first_.push_back(first); out.count_.push_back(count);
-      out.sx_.push_back(sx_[r]); out.sy_.push_back(sy_[r]); out.sz_.push_back(sz_[r]);
+    for (std::uint32_t k = start_[i]; k < start_[i + 1]; ++k) {
+      const std::uint32_t j = new_index[partner_[k]];
+      if (j == gone) continue;
+      partner_[out] = j; sx_[out] = sx_[k]; sy_[out] = sy_[k]; sz_[out] = sz_[k];
+      ++out;
     }
-    out.close_row();
+    start.push_back(static_cast<std::uint32_t>(out));
   }
-  *this = std::move(out);
+  partner_.resize(out); sx_.resize(out); sy_.resize(out); sz_.resize(out);
+  start_ = std::move(start);
 }
 
 void NeighbourList::build_all_pairs(std::size_t n) {
@@ -96,12 +72,12 @@ void NeighbourList::build_brute_force(const Particles& p, const Box& box, double
 }
 
 void NeighbourList::save(std::ostream& out) const {
-  write_vector(out, start_); write_vector(out, first_); write_vector(out, count_);
+  write_vector(out, start_); write_vector(out, partner_);
   write_vector(out, sx_); write_vector(out, sy_); write_vector(out, sz_);
 }
 
 void NeighbourList::load(std::istream& in) {
-  read_vector(in, start_); read_vector(in, first_); read_vector(in, count_);
+  read_vector(in, start_); read_vector(in, partner_);
   read_vector(in, sx_); read_vector(in, sy_); read_vector(in, sz_);
 }
 

@@ -1,10 +1,10 @@
 #pragma once
-// Neighbour list in compressed-row form, stored as runs. The partners of particle i are the runs
-// begin(i) .. end(i)-1; a run is a range of consecutive particle indices j0 .. j0+count-1 that
-// share one periodic image shift, so that r_ij = x_i - (x_j + shift). With particles sorted in
-// space most partners come in long runs and the wake kernel streams over contiguous memory.
-// A particle may appear with several shifts (all images within the cutoff), and i may be its own
-// partner at a nonzero shift (MODEL.md section 5). Effects gather over these lists.
+// Neighbour list in compressed-row form: the partners of particle i are the entries
+// begin(i) .. end(i)-1, each a particle index j and the shift of the periodic image of j that is
+// used, so that r_ij = x_i - (x_j + shift). A particle may appear several times with different
+// shifts (all images within the cutoff), and i may be its own partner at a nonzero shift
+// (MODEL.md section 5). Effects gather over these lists; builders sort the particles in space
+// so that the partners of i lie close together in memory.
 #include <cstdint>
 #include <iosfwd>
 #include <vector>
@@ -23,29 +23,29 @@ class NeighbourList {
   void build_brute_force(const Particles& p, const Box& box, double cutoff);
 
   std::size_t particles() const { return start_.size() - 1; }
-  std::size_t runs() const { return first_.size(); }
-  std::uint64_t entries() const;  // number of (j, shift) partners
+  std::uint64_t entries() const { return partner_.size(); }
   std::uint32_t begin(std::size_t i) const { return start_[i]; }
   std::uint32_t end(std::size_t i) const { return start_[i + 1]; }
-  std::uint32_t run_first(std::uint32_t r) const { return first_[r]; }
-  std::uint32_t run_count(std::uint32_t r) const { return count_[r]; }
-  Vec3 run_shift(std::uint32_t r) const { return {sx_[r], sy_[r], sz_[r]}; }
+  const std::uint32_t* partners() const { return partner_.data(); }
+  const double* shift_x() const { return sx_.data(); }
+  const double* shift_y() const { return sy_.data(); }
+  const double* shift_z() const { return sz_.data(); }
 
   template <class Fn>  // fn(std::uint32_t j, const Vec3& shift)
   void for_each_partner(std::size_t i, Fn&& fn) const {
-    for (std::uint32_t r = start_[i]; r < start_[i + 1]; ++r) {
-      const Vec3 shift = run_shift(r);
-      for (std::uint32_t j = first_[r]; j < first_[r] + count_[r]; ++j) fn(j, shift);
-    }
+    for (std::uint32_t k = start_[i]; k < start_[i + 1]; ++k) fn(partner_[k], Vec3{sx_[k], sy_[k], sz_[k]});
   }
 
-  // Filling for builders: rows in order of i; consecutive j with one shift extend a run.
+  // Filling for builders: rows in order of i.
   void clear();
-  void add(std::uint32_t j, const Vec3& shift);
-  void close_row();
+  void add(std::uint32_t j, const Vec3& shift) {
+    partner_.push_back(j); sx_.push_back(shift.x); sy_.push_back(shift.y); sz_.push_back(shift.z);
+  }
+  void close_row() { start_.push_back(static_cast<std::uint32_t>(partner_.size())); }
   // Appends the rows of another list (built for the next particles) to this one.
   void append_rows(const NeighbourList& other);
-  // After merges: drops removed particles (new_index == UINT32_MAX) and renumbers the rest.
+  // After merges: drops removed particles (new_index == UINT32_MAX) and renumbers the rest,
+  // keeping the order of the remaining entries.
   void remap(const std::vector<std::uint32_t>& new_index);
 
   void save(std::ostream& out) const;
@@ -54,7 +54,7 @@ class NeighbourList {
 
  private:
   std::vector<std::uint32_t> start_{0};
-  std::vector<std::uint32_t> first_, count_;
+  std::vector<std::uint32_t> partner_;
   std::vector<double> sx_, sy_, sz_;
 };
 

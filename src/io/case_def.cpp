@@ -274,6 +274,12 @@ void validate(const CaseDef& def) {
     throw ConfigError("entrainment.mode = \"prescribed\" is accepted for pair cases only (case.type = \"pair\")");
   if (prescribed && !def.entrainment.qp)
     throw ConfigError("entrainment.mode = \"prescribed\" needs entrainment.qp, the entrainment factor in [0, 1]");
+  if (!def.is_pair() && def.wake.enabled && def.wake.cutoff_factor <= 0.0 && def.wake.cutoff <= 0.0)
+    throw ConfigError("a volume case with the wake needs a cutoff: wake.cutoff_factor (a, r_c = a R_pm) > 0 or "
+                      "wake.cutoff (m) > 0");
+  if (def.is_pair() && def.wake.cutoff_factor > 0.0)
+    throw ConfigError(fmt::format("wake.cutoff_factor = {} is for volume cases; pair cases take wake.cutoff (m)",
+                                  def.wake.cutoff_factor));
   if (def.is_pair()) {
     const auto& p = def.pair;
     if (p.separation <= p.radius_1 + p.radius_2)
@@ -294,6 +300,23 @@ std::string describe_keys_markdown() {
                                  : s.type_name() == "boolean" ? "true, false" : "any";
     out += fmt::format("| `{}` | {} | {} | {} | {} | {} |\n", s.key, s.type_name(), s.unit.empty() ? "" : s.unit, def,
                        accepted, s.doc);
+  }
+  return out;
+}
+
+std::string resolved_case_toml(const CaseDef& def) {
+  std::string out = "# Resolved case: every key with the value this run used.\n";
+  std::string section;
+  for (const auto& s : case_schema()) {
+    if (!is_set(def, s)) continue;
+    const std::string_view key = s.key;
+    const auto dot = key.find('.');
+    const std::string sec(key.substr(0, dot));
+    if (sec != section) {
+      out += fmt::format("\n[{}]\n", sec);
+      section = sec;
+    }
+    out += fmt::format("{} = {}\n", key.substr(dot + 1), format_value(def, s));
   }
   return out;
 }

@@ -153,5 +153,8 @@ double time_step(const CaseDef& def);  // dt = 1 / (f n) [s]
 
 // Markdown table of every key (for `sonodem keys` and docs/configuration.md).
 std::string describe_keys_markdown();
+// The case as a complete TOML file, every key with its resolved value (run directories keep it,
+// and `sonodem resume` reads it back).
+std::string resolved_case_toml(const CaseDef& def);
 
 }  // namespace sonodem

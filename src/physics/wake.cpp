@@ -6,6 +6,65 @@ namespace sonodem {
 
 namespace {
 constexpr std::size_t kParallelThreshold = 256;
+
+// Everything the row kernel reads; restrict-qualified so that the compiler keeps it in registers.
+struct WakeRowData {
+  const std::uint32_t* __restrict partner;
+  const double* __restrict sx;
+  const double* __restrict sy;
+  const double* __restrict sz;
+  const double* __restrict px;
+  const double* __restrict py;
+  const double* __restrict pz;
+  const double* __restrict eux;
+  const double* __restrict euy;
+  const double* __restrict euz;
+  const double* __restrict k;
+  const double* __restrict a0;
+  double rc2, sigma;
+};
+
+// The wake at particle i from its partners kb .. ke-1 (MODEL.md section 5); returns the number of
+// pairs within the cutoff. A plain function over restrict pointers: as a lambda over captured
+// pointers GCC vectorises it with per-lane address arithmetic and runs it four times slower.
+std::uint64_t wake_row(const WakeRowData& d, std::size_t i, std::int64_t kb, std::int64_t ke, double* w) {
+  const std::uint32_t* __restrict partner = d.partner;
+  const double *__restrict sx = d.sx, *__restrict sy = d.sy, *__restrict sz = d.sz;
+  const double *__restrict px = d.px, *__restrict py = d.py, *__restrict pz = d.pz;
+  const double *__restrict eux = d.eux, *__restrict euy = d.euy, *__restrict euz = d.euz;
+  const double *__restrict kk = d.k, *__restrict aa = d.a0;
+  const double rc2 = d.rc2, sigma = d.sigma, xi = px[i], yi = py[i], zi = pz[i];
+  double wx = 0.0, wy = 0.0, wz = 0.0;
+  std::uint64_t count = 0;
+#pragma omp simd reduction(+ : wx, wy, wz, count)
+  for (std::int64_t q = kb; q < ke; ++q) {
+    const std::uint32_t j = partner[q];
+    const double dx = xi - px[j] - sx[q], dy = yi - py[j] - sy[q], dz = zi - pz[j] - sz[q];
+    const double r2 = dx * dx + dy * dy + dz * dz;
+    const double a0 = aa[j];
+    const bool inside = r2 <= rc2 && a0 != 0.0;
+    const double rr = std::sqrt(r2);
+    const double inv_r = inside ? 1.0 / rr : 0.0;
+    const double ux = eux[j], uy = euy[j], uz = euz[j], k = kk[j];
+    const double c = (dx * ux + dy * uy + dz * uz) * inv_r;
+    const double kr = k * rr;
+    const double a = kr * (1.0 - c);
+    const double e = std::exp(-a);
+    // 1 - E without cancellation for small a (series to a^5, error below 1e-15 relative).
+    const double one_minus_e =
+        a < 1e-3 ? a * (1.0 - a * (0.5 - a * (1.0 / 6.0 - a * (1.0 / 24.0 - a * (1.0 / 120.0))))) : 1.0 - e;
+    const double a0_in = inside ? a0 : 0.0;
+    const double w_r = a0_in * inv_r * inv_r * (one_minus_e - e * kr * (1.0 + c));
+    const double w_t = sigma * a0_in * k * e * inv_r;
+    const double radial = (w_r + w_t * c) * inv_r;  // coefficient of the vector r
+    wx += radial * dx - w_t * ux;
+    wy += radial * dy - w_t * uy;
+    wz += radial * dz - w_t * uz;
+    count += inside ? 1u : 0u;
+  }
+  w[0] = wx; w[1] = wy; w[2] = wz;
+  return count;
+}
 }  // namespace
 
 void Wake::accumulate(const EffectContext& ctx, EffectSums& sums) const {
@@ -20,44 +79,17 @@ void Wake::accumulate(const EffectContext& ctx, EffectSums& sums) const {
   // No infinities here: this file is compiled with -ffast-math (finite math only).
   const double rc2 = params_.cutoff_m > 0.0 ? params_.cutoff_m * params_.cutoff_m : std::numeric_limits<double>::max();
   const NeighbourList& nl = ctx.neighbours;
-  const double *px = p.x.data(), *py = p.y.data(), *pz = p.z.data();
-  const double *eux = eux_.data(), *euy = euy_.data(), *euz = euz_.data(), *kk = k_.data(), *aa = a0_.data();
   std::uint64_t evaluated = 0;
 
   // Gather: each i sums its own partners in list order, so the result does not depend on how
-  // the rows are split between threads. Within a run the partners are consecutive in memory.
+  // the rows are split between threads.
+  const WakeRowData d{nl.partners(), nl.shift_x(), nl.shift_y(), nl.shift_z(), p.x.data(), p.y.data(), p.z.data(),
+                      eux_.data(), euy_.data(), euz_.data(), k_.data(), a0_.data(), rc2, sigma};
   auto row = [&](std::size_t i) -> std::uint64_t {
-    double wx = 0.0, wy = 0.0, wz = 0.0;
-    std::uint64_t count = 0;
-    for (std::uint32_t r = nl.begin(i); r < nl.end(i); ++r) {
-      const Vec3 shift = nl.run_shift(r);
-      const double xi = px[i] - shift.x, yi = py[i] - shift.y, zi = pz[i] - shift.z;
-      const std::uint32_t jb = nl.run_first(r), je = jb + nl.run_count(r);
-#pragma omp simd reduction(+ : wx, wy, wz, count)
-      for (std::uint32_t j = jb; j < je; ++j) {
-        const double dx = xi - px[j], dy = yi - py[j], dz = zi - pz[j];
-        const double r2 = dx * dx + dy * dy + dz * dz;
-        const bool inside = r2 <= rc2 && aa[j] != 0.0;
-        const double rr = std::sqrt(r2);
-        const double inv_r = inside ? 1.0 / rr : 0.0;
-        const double c = (dx * eux[j] + dy * euy[j] + dz * euz[j]) * inv_r;
-        const double kr = kk[j] * rr;
-        const double a = kr * (1.0 - c);
-        const double e = std::exp(-a);
-        // 1 - E without cancellation for small a (series to a^5, error below 1e-15 relative).
-        const double one_minus_e =
-            a < 1e-3 ? a * (1.0 - a * (0.5 - a * (1.0 / 6.0 - a * (1.0 / 24.0 - a * (1.0 / 120.0))))) : 1.0 - e;
-        const double a0 = inside ? aa[j] : 0.0;
-        const double w_r = a0 * inv_r * inv_r * (one_minus_e - e * kr * (1.0 + c));
-        const double w_t = sigma * a0 * kk[j] * e * inv_r;
-        const double radial = (w_r + w_t * c) * inv_r;  // coefficient of the vector r
-        wx += radial * dx - w_t * eux[j];
-        wy += radial * dy - w_t * euy[j];
-        wz += radial * dz - w_t * euz[j];
-        count += inside ? 1u : 0u;
-      }
-    }
-    sums.wx[i] += wx; sums.wy[i] += wy; sums.wz[i] += wz;
+    double w[3];
+    const std::uint64_t count = wake_row(d, i, static_cast<std::int64_t>(nl.begin(i)),
+                                         static_cast<std::int64_t>(nl.end(i)), w);
+    sums.wx[i] += w[0]; sums.wy[i] += w[1]; sums.wz[i] += w[2];
     return count;
   };
   // A parallel region costs microseconds even when it runs on one thread: small systems

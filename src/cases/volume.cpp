@@ -1,0 +1,91 @@
+#include "cases/volume.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <unordered_map>
+
+#include "cases/setup.hpp"
+#include "core/verlet_list.hpp"
+
+namespace sonodem {
+
+VolumeGeometry volume_geometry(const CaseDef& def) {
+  const auto& v = def.volume;
+  VolumeGeometry g{};
+  g.edge_m = std::cbrt(static_cast<double>(v.count) / v.concentration);
+  g.cutoff_m = def.wake.cutoff_factor > 0.0 ? def.wake.cutoff_factor * v.radius_gm : def.wake.cutoff;
+  // Automatic skin: a tenth of the cutoff, at least 20 mean radii (see docs/performance.md).
+  g.skin_m = v.skin > 0.0 ? v.skin : std::max(0.1 * g.cutoff_m, 20.0 * v.radius_gm);
+  return g;
+}
+
+Particles sample_volume_particles(const CaseDef& def, const PhysicsSet& physics, const VolumeGeometry& geo) {
+  const auto& v = def.volume;
+  const auto n = static_cast<std::size_t>(v.count);
+  std::mt19937_64 rng(static_cast<std::uint64_t>(def.run.seed));
+  std::normal_distribution<double> normal(0.0, 1.0);
+  std::uniform_real_distribution<double> uniform(0.0, geo.edge_m);
+  std::vector<double> radius(n);
+  for (double& r : radius) r = v.radius_gm * std::exp(std::log(v.sigma_g) * normal(rng));
+  const double r_max = *std::max_element(radius.begin(), radius.end());
+  if (2.0 * r_max >= geo.edge_m)
+    throw ConfigError(fmt::format("volume.count = {}: the box edge L = {:.3g} m is not larger than the largest "
+                                  "particle (diameter {:.3g} m); use more particles", v.count, geo.edge_m, 2 * r_max));
+
+  // Rejection of overlaps on a hash grid of cells 2 R_max wide.
+  const double cell = 2.0 * r_max;
+  const auto cells = static_cast<std::int64_t>(std::max(1.0, std::floor(geo.edge_m / cell)));
+  const double cell_w = geo.edge_m / static_cast<double>(cells);
+  auto key = [&](std::int64_t a, std::int64_t b, std::int64_t c) {
+    auto w = [&](std::int64_t q) { return ((q % cells) + cells) % cells; };
+    return (w(a) * cells + w(b)) * cells + w(c);
+  };
+  std::unordered_map<std::int64_t, std::vector<std::uint32_t>> grid;
+  const Box box = Box::cube(geo.edge_m);
+  Particles p;
+  p.reserve(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    for (int attempt = 0;; ++attempt) {
+      if (attempt > 1000)
+        throw ConfigError(fmt::format("volume.concentration = {:g}: cannot place particle {} without overlap",
+                                      v.concentration, i));
+      const Vec3 x{uniform(rng), uniform(rng), uniform(rng)};
+      const auto a = static_cast<std::int64_t>(x.x / cell_w), b = static_cast<std::int64_t>(x.y / cell_w),
+                 c = static_cast<std::int64_t>(x.z / cell_w);
+      bool free = true;
+      for (std::int64_t da = -1; da <= 1 && free; ++da)
+        for (std::int64_t db = -1; db <= 1 && free; ++db)
+          for (std::int64_t dc = -1; dc <= 1 && free; ++dc) {
+            const auto it = grid.find(key(a + da, b + db, c + dc));
+            if (it == grid.end()) continue;
+            for (std::uint32_t j : it->second) {
+              const Vec3 d = box.minimum_image(x - p.position(j));
+              const double s = radius[i] + p.radius[j];
+              if (dot(d, d) <= s * s) { free = false; break; }
+            }
+          }
+      if (!free) continue;
+      grid[key(a, b, c)].push_back(static_cast<std::uint32_t>(i));
+      p.push_back(x, initial_velocity(physics, radius[i], v.density), radius[i], v.density, static_cast<std::int64_t>(i));
+      break;
+    }
+  }
+  return p;
+}
+
+Simulation make_volume_simulation(const CaseDef& def) {
+  const VolumeGeometry geo = volume_geometry(def);
+  PhysicsSet physics = make_physics(def, geo.cutoff_m);
+  Particles p = sample_volume_particles(def, physics, geo);
+  const auto smallest = std::min_element(p.radius.begin(), p.radius.end());
+  check_verlet_step(def, *smallest, def.volume.density);
+  Simulation sim(std::move(p), Box::cube(geo.edge_m), std::move(physics), integrator_kind(def), time_step(def),
+                 std::make_unique<VerletCellStrategy>(VerletParams{geo.cutoff_m, geo.skin_m}));
+  sim.enable_timing(true);
+  return sim;
+}
+
+}  // namespace sonodem

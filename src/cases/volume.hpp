@@ -1,0 +1,24 @@
+#pragma once
+// The 3D representative volume (MODEL.md section 10): a cubic periodic box of lognormal
+// particles, sized from N and N0, with wake cutoff r_c = a R_pm.
+#include "core/simulation.hpp"
+#include "io/case_def.hpp"
+
+namespace sonodem {
+
+struct VolumeGeometry {
+  double edge_m;    // L = (N / N0)^(1/3)
+  double cutoff_m;  // r_c
+  double skin_m;    // Verlet skin
+};
+
+VolumeGeometry volume_geometry(const CaseDef& def);
+
+// Lognormal radii and uniform non-overlapping positions from run.seed, each particle on the
+// periodic state of a lone particle of its size.
+Particles sample_volume_particles(const CaseDef& def, const PhysicsSet& physics, const VolumeGeometry& geo);
+
+// The simulation of a volume case, from t = 0 (throws ConfigError for an unstable Verlet step).
+Simulation make_volume_simulation(const CaseDef& def);
+
+}  // namespace sonodem

@@ -1,0 +1,159 @@
+#include "cases/volume_run.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <chrono>
+#include <csignal>
+#include <fstream>
+
+#include "cases/volume.hpp"
+#include "core/verlet_list.hpp"
+#include "io/checkpoint.hpp"
+#include "io/progress.hpp"
+#include "io/run_info.hpp"
+#include "io/volume_outputs.hpp"
+
+namespace sonodem {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+volatile std::sig_atomic_t g_signal = 0;
+extern "C" void on_signal(int s) { g_signal = s; }
+
+class SignalGuard {  // installs the handlers for the duration of a run
+ public:
+  SignalGuard() {
+    g_signal = 0;
+    previous_int_ = std::signal(SIGINT, on_signal);
+    previous_term_ = std::signal(SIGTERM, on_signal);
+  }
+  ~SignalGuard() {
+    std::signal(SIGINT, previous_int_);
+    std::signal(SIGTERM, previous_term_);
+  }
+
+ private:
+  void (*previous_int_)(int);
+  void (*previous_term_)(int);
+};
+
+struct VolumeRun {
+  CaseDef def;
+  fs::path dir;
+  std::string case_text;  // resolved case.toml
+  Simulation sim;
+  std::int64_t total_steps;
+  std::unique_ptr<VolumeOutputs> outputs;
+  RunInfo info;
+
+  VolumeRun(const CaseDef& d, fs::path out)
+      : def(d), dir(std::move(out)), case_text(resolved_case_toml(d)), sim(make_volume_simulation(d)),
+        total_steps(static_cast<std::int64_t>(std::ceil(d.t_end() / sim.dt() - 1e-9))) {
+    const auto& r = sim.particles().radius;
+    outputs = std::make_unique<VolumeOutputs>(def, dir, sim.dt(), total_steps, sim.particles().size(),
+                                              *std::min_element(r.begin(), r.end()), *std::max_element(r.begin(), r.end()));
+    sim.add_observer(outputs.get());
+    const VolumeGeometry g = volume_geometry(def);
+    info.derived = {{"box_edge_m", g.edge_m},
+                    {"wake_cutoff_m", g.cutoff_m},
+                    {"verlet_skin_m", g.skin_m},
+                    {"dt_s", sim.dt()},
+                    {"total_steps", static_cast<double>(total_steps)},
+                    {"u0_m_s", sim.physics().field.params().u0_m_s},
+                    {"n0", static_cast<double>(sim.particles().size())}};
+  }
+  VerletCellStrategy& strategy() { return static_cast<VerletCellStrategy&>(sim.neighbour_strategy()); }
+  std::uint64_t case_hash() const { return fnv1a_hash(case_text); }
+  void checkpoint() { write_checkpoint(dir / "checkpoint.bin", sim, strategy(), *outputs, case_hash()); }
+  void write_info(const std::string& status) {
+    info.status = status;
+    write_run_json(dir / "run.json", def, info);
+  }
+};
+
+void print_timing(const Simulation& sim, double wall_s, std::int64_t steps_run, std::size_t n) {
+  const auto& t = sim.phase_times();
+  double sum = 0.0;
+  for (double s : t.seconds) sum += s;
+  fmt::print(stderr, "\nLoop time {:.2f} s for {} steps with {} particles at the end\n", wall_s, steps_run, n);
+  fmt::print(stderr, "{:<12} {:>10} {:>7}\n", "phase", "time [s]", "%");
+  for (int k = 0; k < PhaseTimes::count; ++k)
+    fmt::print(stderr, "{:<12} {:>10.2f} {:>6.1f}%\n", PhaseTimes::name(k), t.seconds[k], 100 * t.seconds[k] / std::max(sum, 1e-300));
+  fmt::print(stderr, "{:<12} {:>10.2f} {:>6.1f}%\n", "other", std::max(0.0, wall_s - sum),
+             100 * std::max(0.0, wall_s - sum) / std::max(wall_s, 1e-300));
+  fmt::print(stderr, "wake pair evaluations: {:.3e} ({:.3e} per second of loop time)\n",
+             static_cast<double>(sim.counters().pair_evaluations),
+             static_cast<double>(sim.counters().pair_evaluations) / std::max(wall_s, 1e-300));
+  const NeighbourList& nl = sim.neighbour_list();
+  fmt::print(stderr, "neighbour-list builds: {}; list now {} partners ({:.1f} per particle)\n",
+             sim.counters().neighbour_builds, nl.entries(),
+             static_cast<double>(nl.entries()) / static_cast<double>(std::max<std::size_t>(1, sim.particles().size())));
+}
+
+int drive(VolumeRun& run, const VolumeRunOptions& opt) {
+  SignalGuard guard;
+  Simulation& sim = run.sim;
+  const std::size_t n0 = static_cast<std::size_t>(run.def.volume.count);
+  Progress progress(opt.quiet, run.def.t_end(), run.total_steps);
+  const auto start = std::chrono::steady_clock::now();
+  auto last_checkpoint = start;
+  const std::int64_t first_step = sim.counters().steps;
+  run.write_info("running");
+  while (sim.counters().steps < run.total_steps) {
+    sim.step();
+    const std::int64_t step = sim.counters().steps;
+    progress.update(step, sim.time(), sim.particles().size(), n0);
+    if (step == opt.interrupt_at_step) g_signal = SIGINT;
+    if (g_signal != 0) {
+      const int sig = g_signal;
+      progress.finish();
+      run.checkpoint();
+      run.write_info("interrupted");
+      fmt::print(stderr, "sonodem: {} at t = {:.6g} s (step {}): checkpoint written; continue with `sonodem resume {}`\n",
+                 sig == SIGINT ? "interrupted" : "terminated", sim.time(), step, run.dir.string());
+      return 128 + sig;
+    }
+    const auto now = std::chrono::steady_clock::now();
+    if (std::chrono::duration<double>(now - last_checkpoint).count() >= run.def.run.checkpoint_every) {
+      run.checkpoint();
+      last_checkpoint = now;
+    }
+  }
+  progress.finish();
+  run.checkpoint();
+  run.write_info("complete");
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (!opt.quiet) print_timing(sim, wall, sim.counters().steps - first_step, sim.particles().size());
+  fmt::print("t = {:g} s: N/N0 = {:.4f} ({} of {} particles, {} merges); outputs in {}\n", sim.time(),
+             static_cast<double>(sim.particles().size()) / static_cast<double>(n0), sim.particles().size(), n0,
+             sim.counters().merges, run.dir.string());
+  return 0;
+}
+
+}  // namespace
+
+int run_volume(const CaseDef& def, const VolumeRunOptions& opt) {
+  VolumeRun run(def, opt.dir);
+  fs::create_directories(opt.dir);
+  std::ofstream(opt.dir / "case.toml") << run.case_text;
+  fs::remove(opt.dir / "checkpoint.bin");
+  run.outputs->start(run.sim);
+  return drive(run, opt);
+}
+
+int resume_volume(const CaseDef& def, const VolumeRunOptions& opt) {
+  VolumeRun run(def, opt.dir);
+  read_checkpoint(opt.dir / "checkpoint.bin", run.sim, run.strategy(), *run.outputs, run.case_hash());
+  if (run.sim.counters().steps >= run.total_steps) {
+    fmt::print("the run in {} is already complete (t = {:g} s)\n", opt.dir.string(), run.sim.time());
+    return 0;
+  }
+  if (!opt.quiet)
+    fmt::print(stderr, "resuming {} at t = {:.6g} s (step {})\n", opt.dir.string(), run.sim.time(), run.sim.counters().steps);
+  return drive(run, opt);
+}
+
+}  // namespace sonodem
