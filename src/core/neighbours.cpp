@@ -12,13 +12,21 @@ void NeighbourList::clear() {
   partner_.clear(); sx_.clear(); sy_.clear(); sz_.clear();
 }
 
+void NeighbourList::finish() {
+  partner_.resize(start_.back());  // drop an earlier padding
+  sx_.resize(start_.back()); sy_.resize(start_.back()); sz_.resize(start_.back());
+  for (std::uint32_t k = 0; k < kPadding; ++k) add(0, {});
+}
+
 void NeighbourList::append_rows(const NeighbourList& other) {
-  const auto offset = static_cast<std::uint32_t>(partner_.size());
+  const auto offset = start_.back();
+  const auto used = static_cast<std::ptrdiff_t>(other.start_.back());  // without its padding
+  partner_.resize(offset); sx_.resize(offset); sy_.resize(offset); sz_.resize(offset);
   for (std::size_t i = 1; i < other.start_.size(); ++i) start_.push_back(other.start_[i] + offset);
-  partner_.insert(partner_.end(), other.partner_.begin(), other.partner_.end());
-  sx_.insert(sx_.end(), other.sx_.begin(), other.sx_.end());
-  sy_.insert(sy_.end(), other.sy_.begin(), other.sy_.end());
-  sz_.insert(sz_.end(), other.sz_.begin(), other.sz_.end());
+  partner_.insert(partner_.end(), other.partner_.begin(), other.partner_.begin() + used);
+  sx_.insert(sx_.end(), other.sx_.begin(), other.sx_.begin() + used);
+  sy_.insert(sy_.end(), other.sy_.begin(), other.sy_.begin() + used);
+  sz_.insert(sz_.end(), other.sz_.begin(), other.sz_.begin() + used);
 }
 
 void NeighbourList::remap(const std::vector<std::uint32_t>& new_index) {
@@ -37,6 +45,7 @@ void NeighbourList::remap(const std::vector<std::uint32_t>& new_index) {
   }
   partner_.resize(out); sx_.resize(out); sy_.resize(out); sz_.resize(out);
   start_ = std::move(start);
+  finish();
 }
 
 void NeighbourList::build_all_pairs(std::size_t n) {
@@ -46,6 +55,7 @@ void NeighbourList::build_all_pairs(std::size_t n) {
       if (j != i) add(static_cast<std::uint32_t>(j), {});
     close_row();
   }
+  finish();
 }
 
 void NeighbourList::build_brute_force(const Particles& p, const Box& box, double cutoff) {
@@ -69,6 +79,7 @@ void NeighbourList::build_brute_force(const Particles& p, const Box& box, double
     }
     close_row();
   }
+  finish();
 }
 
 void NeighbourList::save(std::ostream& out) const {

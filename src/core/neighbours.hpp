@@ -23,7 +23,10 @@ class NeighbourList {
   void build_brute_force(const Particles& p, const Box& box, double cutoff);
 
   std::size_t particles() const { return start_.size() - 1; }
-  std::uint64_t entries() const { return partner_.size(); }
+  std::uint64_t entries() const { return start_.back(); }
+  // Vector kernels may read up to kPadding entries past the end of a row (and mask them off):
+  // finish() appends that many harmless entries after the last row.
+  static constexpr std::uint32_t kPadding = 8;
   std::uint32_t begin(std::size_t i) const { return start_[i]; }
   std::uint32_t end(std::size_t i) const { return start_[i + 1]; }
   const std::uint32_t* partners() const { return partner_.data(); }
@@ -42,6 +45,8 @@ class NeighbourList {
     partner_.push_back(j); sx_.push_back(shift.x); sy_.push_back(shift.y); sz_.push_back(shift.z);
   }
   void close_row() { start_.push_back(static_cast<std::uint32_t>(partner_.size())); }
+  // Ends a build: pads past the last row (see kPadding).
+  void finish();
   // Appends the rows of another list (built for the next particles) to this one.
   void append_rows(const NeighbourList& other);
   // After merges: drops removed particles (new_index == UINT32_MAX) and renumbers the rest,

@@ -43,7 +43,7 @@ void Particles::remove_flagged(const std::vector<char>& flagged) {
 }
 
 void Particles::permute(const std::vector<std::uint32_t>& order) {
-  std::vector<double> tmp;
+  thread_local std::vector<double> tmp;  // reused: rebuilds permute often
   for (auto* v : {&x, &y, &z, &vx, &vy, &vz, &radius, &density}) apply_order(*v, order, tmp);
   std::vector<std::int64_t> tmp_id;
   apply_order(id, order, tmp_id);

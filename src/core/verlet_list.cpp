@@ -18,7 +18,7 @@ struct Grid {
   int n = 1;          // cells per edge
   double cell = 0.0;  // cell edge [m]
   int reach = 1;      // cells to visit on each side
-  std::vector<std::uint32_t> start;  // particles of cell c: start[c] .. start[c+1]-1 (after sorting)
+  const std::uint32_t* start = nullptr;  // particles of cell c: start[c] .. start[c+1]-1 (sorted)
 
   std::size_t index(int a, int b, int c) const { return (static_cast<std::size_t>(a) * n + b) * n + c; }
   int coord(double v) const { return std::clamp(static_cast<int>(std::floor(v / cell)), 0, n - 1); }
@@ -79,31 +79,38 @@ void VerletCellStrategy::build(Particles& p, const Box& box, NeighbourList& list
   g.reach = static_cast<int>(std::ceil(search_r / g.cell));
 
   // Sort the particles by cell (stable), so that a cell is a range of indices.
-  std::vector<std::uint32_t> cell_of(n), count(static_cast<std::size_t>(g.n) * g.n * g.n + 1, 0);
-  for (std::size_t i = 0; i < n; ++i) cell_of[i] = static_cast<std::uint32_t>(g.index(g.coord(p.x[i]), g.coord(p.y[i]), g.coord(p.z[i])));
-  for (std::size_t i = 0; i < n; ++i) ++count[cell_of[i] + 1];
-  std::partial_sum(count.begin(), count.end(), count.begin());
-  g.start = count;
-  std::vector<std::uint32_t> order(n);
-  for (std::uint32_t i = 0; i < n; ++i) order[count[cell_of[i]]++] = i;
-  p.permute(order);
+  cell_of_.resize(n);
+  cell_start_.assign(static_cast<std::size_t>(g.n) * g.n * g.n + 1, 0);
+  for (std::size_t i = 0; i < n; ++i)
+    cell_of_[i] = static_cast<std::uint32_t>(g.index(g.coord(p.x[i]), g.coord(p.y[i]), g.coord(p.z[i])));
+  for (std::size_t i = 0; i < n; ++i) ++cell_start_[cell_of_[i] + 1];
+  std::partial_sum(cell_start_.begin(), cell_start_.end(), cell_start_.begin());
+  order_.resize(n);
+  {
+    std::vector<std::uint32_t> fill(cell_start_.begin(), cell_start_.end() - 1);
+    for (std::uint32_t i = 0; i < n; ++i) order_[fill[cell_of_[i]]++] = i;
+  }
+  p.permute(order_);
+  g.start = cell_start_.data();
 
   // Rows in blocks, one block per thread, concatenated in order: the list does not depend on the
   // number of threads.
   const int threads = n >= 256 ? omp_get_max_threads() : 1;
-  std::vector<NeighbourList> blocks(static_cast<std::size_t>(threads));
-  std::vector<std::vector<ContactPair>> block_contacts(static_cast<std::size_t>(threads));
+  blocks_.resize(static_cast<std::size_t>(threads));
+  block_contacts_.resize(static_cast<std::size_t>(threads));
 #pragma omp parallel for num_threads(threads) schedule(static, 1)
   for (int t = 0; t < threads; ++t) {
     const std::size_t i0 = n * static_cast<std::size_t>(t) / threads, i1 = n * static_cast<std::size_t>(t + 1) / threads;
-    build_rows(p, box, g, wake_r, search_r, params_.skin_m, i0, i1, blocks[t], block_contacts[t]);
+    block_contacts_[t].clear();
+    build_rows(p, box, g, wake_r, search_r, params_.skin_m, i0, i1, blocks_[t], block_contacts_[t]);
   }
   list.clear();
   contacts_.clear();
   for (int t = 0; t < threads; ++t) {
-    list.append_rows(blocks[t]);
-    contacts_.insert(contacts_.end(), block_contacts[t].begin(), block_contacts[t].end());
+    list.append_rows(blocks_[t]);
+    contacts_.insert(contacts_.end(), block_contacts_[t].begin(), block_contacts_[t].end());
   }
+  list.finish();
   std::sort(contacts_.begin(), contacts_.end(), [](const ContactPair& a, const ContactPair& b) {
     return a.i != b.i ? a.i < b.i : a.j < b.j;
   });

@@ -42,6 +42,10 @@ class VerletCellStrategy final : public NeighbourStrategy {
   std::vector<double> ref_x_, ref_y_, ref_z_;  // positions at the last build [m]
   std::vector<double> ref_r_;                  // radii at the last build [m]
   std::vector<ContactPair> contacts_;
+  // Build scratch, kept so that rebuilds do not allocate.
+  std::vector<NeighbourList> blocks_;
+  std::vector<std::vector<ContactPair>> block_contacts_;
+  std::vector<std::uint32_t> cell_of_, cell_start_, order_;
 };
 
 }  // namespace sonodem

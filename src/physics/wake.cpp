@@ -25,7 +25,8 @@ struct WakeRowData {
 };
 
 // The wake at particle i from its partners kb .. ke-1 (MODEL.md section 5); returns the number of
-// pairs within the cutoff. A plain function over restrict pointers: as a lambda over captured
+// pairs within the cutoff. The loop runs to a whole number of 8-lane vectors, reading into the
+// list's padding and masking those lanes off, so that no scalar remainder (with scalar exp) runs. A plain function over restrict pointers: as a lambda over captured
 // pointers GCC vectorises it with per-lane address arithmetic and runs it four times slower.
 std::uint64_t wake_row(const WakeRowData& d, std::size_t i, std::int64_t kb, std::int64_t ke, double* w) {
   const std::uint32_t* __restrict partner = d.partner;
@@ -36,13 +37,15 @@ std::uint64_t wake_row(const WakeRowData& d, std::size_t i, std::int64_t kb, std
   const double rc2 = d.rc2, sigma = d.sigma, xi = px[i], yi = py[i], zi = pz[i];
   double wx = 0.0, wy = 0.0, wz = 0.0;
   std::uint64_t count = 0;
-#pragma omp simd reduction(+ : wx, wy, wz, count)
-  for (std::int64_t q = kb; q < ke; ++q) {
+  const std::int64_t lanes = NeighbourList::kPadding;
+  const std::int64_t kv = kb + (ke - kb + lanes - 1) / lanes * lanes;
+#pragma omp simd reduction(+ : wx, wy, wz, count) simdlen(8)
+  for (std::int64_t q = kb; q < kv; ++q) {
     const std::uint32_t j = partner[q];
     const double dx = xi - px[j] - sx[q], dy = yi - py[j] - sy[q], dz = zi - pz[j] - sz[q];
     const double r2 = dx * dx + dy * dy + dz * dz;
     const double a0 = aa[j];
-    const bool inside = r2 <= rc2 && a0 != 0.0;
+    const bool inside = q < ke && r2 <= rc2 && a0 != 0.0;
     const double rr = std::sqrt(r2);
     const double inv_r = inside ? 1.0 / rr : 0.0;
     const double ux = eux[j], uy = euy[j], uz = euz[j], k = kk[j];
