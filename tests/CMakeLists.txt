@@ -10,6 +10,7 @@ add_executable(sonodem_unit
   unit/test_integrators.cpp
   unit/test_config.cpp
   unit/test_stats.cpp
+  unit/test_volume.cpp
 )
 target_link_libraries(sonodem_unit PRIVATE sonodem_config sonodem_core GTest::gtest_main)
 target_include_directories(sonodem_unit PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
@@ -18,6 +19,7 @@ gtest_discover_tests(sonodem_unit DISCOVERY_TIMEOUT 60)
 
 add_executable(sonodem_validation
   validation/test_table1.cpp
+  validation/test_flyash.cpp
 )
 target_link_libraries(sonodem_validation PRIVATE sonodem_config sonodem_core GTest::gtest_main)
 target_compile_definitions(sonodem_validation PRIVATE SONODEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
