@@ -15,7 +15,10 @@ add_executable(sonodem_unit
 target_link_libraries(sonodem_unit PRIVATE sonodem_config sonodem_core GTest::gtest_main)
 target_include_directories(sonodem_unit PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(sonodem_unit PRIVATE SONODEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-gtest_discover_tests(sonodem_unit DISCOVERY_TIMEOUT 60)
+# ctest runs two tests at a time on two cores: one OpenMP thread each (the thread-count test sets
+# its own), so that spinning threads of one test do not stall the other.
+set(ONE_THREAD ENVIRONMENT OMP_NUM_THREADS=1)
+gtest_discover_tests(sonodem_unit DISCOVERY_TIMEOUT 60 PROPERTIES ${ONE_THREAD})
 
 add_executable(sonodem_validation
   validation/test_table1.cpp
@@ -23,7 +26,7 @@ add_executable(sonodem_validation
 )
 target_link_libraries(sonodem_validation PRIVATE sonodem_config sonodem_core GTest::gtest_main)
 target_compile_definitions(sonodem_validation PRIVATE SONODEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-gtest_discover_tests(sonodem_validation DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(sonodem_validation DISCOVERY_TIMEOUT 60 PROPERTIES ${ONE_THREAD})
 
 # The program itself: bad input exits non-zero with a message that names the key.
 set(EX ${PROJECT_SOURCE_DIR}/examples/gonzalez2003/pairs.toml)
@@ -42,3 +45,25 @@ set_tests_properties(cli.set_string_without_quotes PROPERTIES PASS_REGULAR_EXPRE
 add_test(NAME cli.pairs_batch
   COMMAND ${CMAKE_COMMAND} -DPROG=$<TARGET_FILE:sonodem> -DCASE=${EX} -DTABLE=${PROJECT_SOURCE_DIR}/examples/gonzalez2003/table1.csv
           -DOUT=${CMAKE_CURRENT_BINARY_DIR}/pairs_out.csv -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_pairs.cmake)
+
+# Volume runs through the program: signals, kill -9, resume; VTK read back by VTK; plots.
+set(FLYASH ${PROJECT_SOURCE_DIR}/examples/flyash/145dB_333_a720.toml)
+add_test(NAME cli.volume_signals_and_resume
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/cli_volume.sh $<TARGET_FILE:sonodem> ${FLYASH} ${CMAKE_CURRENT_BINARY_DIR}/cli_volume)
+set_tests_properties(cli.volume_signals_and_resume PROPERTIES PASS_REGULAR_EXPRESSION "3 passed, 0 failed" TIMEOUT 300)
+add_test(NAME cli.volume_outputs_run
+  COMMAND sonodem run ${FLYASH} -q -o ${CMAKE_CURRENT_BINARY_DIR}/vtk_run --set run.t_end=0.004 --set output.vtk_interval=0.001
+          --set output.interval=0.001 --set volume.count=300)
+set_tests_properties(cli.volume_outputs_run PROPERTIES FIXTURES_SETUP vtk_run PASS_REGULAR_EXPRESSION "N/N0 = ")
+add_test(NAME cli.vtk_read_back COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/check_vtk.py ${CMAKE_CURRENT_BINARY_DIR}/vtk_run)
+set_tests_properties(cli.vtk_read_back PROPERTIES FIXTURES_REQUIRED vtk_run PASS_REGULAR_EXPRESSION "read back with vtkXMLPolyDataReader")
+add_test(NAME cli.plot COMMAND sonodem plot ${CMAKE_CURRENT_BINARY_DIR}/vtk_run)
+set_tests_properties(cli.plot PROPERTIES FIXTURES_REQUIRED vtk_run PASS_REGULAR_EXPRESSION "n_over_n0.png")
+add_test(NAME cli.run_json
+  COMMAND /usr/bin/python3 -c "import json,sys; d=json.load(open(sys.argv[1])); assert d['version'] and d['conventions']['wake.tangential']=='paper' and d['config']['volume.count']==300 and d['status']=='complete'; print('run.json ok')" ${CMAKE_CURRENT_BINARY_DIR}/vtk_run/run.json)
+set_tests_properties(cli.run_json PROPERTIES FIXTURES_REQUIRED vtk_run PASS_REGULAR_EXPRESSION "run.json ok")
+
+get_property(all_tests DIRECTORY PROPERTY TESTS)
+foreach(t ${all_tests})
+  set_property(TEST ${t} APPEND PROPERTY ENVIRONMENT OMP_NUM_THREADS=1)
+endforeach()
