@@ -9,3 +9,6 @@ target_compile_definitions(sonodem_bench PRIVATE SONODEM_SOURCE_DIR="${PROJECT_S
 # The baseline of the `sonodem pairs` speed requirement: a minimal single-threaded two-particle
 # loop over the same rows, with no configuration, no effects list and no output.
 add_executable(minimal_pair_loop minimal_pair_loop.cpp)
+
+add_executable(volume_scaling volume_scaling.cpp)
+target_link_libraries(volume_scaling PRIVATE sonodem_config sonodem_core)

@@ -1,0 +1,55 @@
+// One row of the scaling table: a fly-ash volume of N particles at N0 with cutoff a R_pm, stepped
+// for a fixed number of steps after its first neighbour build; prints a CSV row with
+// particle-steps per second, wake pair evaluations per second and the phase times.
+// Usage: volume_scaling CASE.toml N STEPS [key=value ...]
+#include <fmt/format.h>
+#include <omp.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <string>
+#include <vector>
+
+#include "cases/volume.hpp"
+#include "io/config.hpp"
+
+using namespace sonodem;
+
+int main(int argc, char** argv) {
+  if (argc < 4) {
+    fmt::print(stderr, "usage: volume_scaling CASE.toml N STEPS [key=value ...]\n");
+    return 2;
+  }
+  std::vector<std::string> sets{std::string("volume.count=") + argv[2], "run.t_end=1"};
+  for (int k = 4; k < argc; ++k) sets.emplace_back(argv[k]);
+  try {
+    const CaseDef def = load_case(argv[1], sets);
+    const auto t_setup = std::chrono::steady_clock::now();
+    Simulation sim = make_volume_simulation(def);
+    sim.step();  // first build
+    const double setup = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_setup).count();
+    const auto steps = std::atol(argv[3]);
+    const auto evals0 = sim.counters().pair_evaluations;
+    const auto builds0 = sim.counters().neighbour_builds;
+    const PhaseTimes before = sim.phase_times();
+    double particle_steps = 0.0;
+    const auto t0 = std::chrono::steady_clock::now();
+    for (long k = 0; k < steps; ++k) {
+      sim.step();
+      particle_steps += static_cast<double>(sim.particles().size());
+    }
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const double pairs = static_cast<double>(sim.counters().pair_evaluations - evals0);
+    const auto& t = sim.phase_times().seconds;
+    fmt::print("{},{},{},{:.4g},{:.4g},{:.4g},{:.4g},{:.1f},{},{:.3f},{:.3f},{:.3f},{:.2f}\n", def.volume.count,
+               omp_get_max_threads(), steps, wall, particle_steps / wall, 1e9 * wall / particle_steps, pairs / wall,
+               pairs / particle_steps, sim.counters().neighbour_builds - builds0,
+               t[PhaseTimes::forces] - before.seconds[PhaseTimes::forces],
+               t[PhaseTimes::neighbours] - before.seconds[PhaseTimes::neighbours],
+               t[PhaseTimes::contacts] - before.seconds[PhaseTimes::contacts], setup);
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "volume_scaling: {}\n", e.what());
+    return 2;
+  }
+  return 0;
+}
