@@ -6,6 +6,8 @@
 
 #include "core/simulation.hpp"
 #include "physics/wake.hpp"
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#include "physics/wake_avx512.hpp"
 
 using namespace sonodem;
 
@@ -86,3 +88,37 @@ static void BM_WakeKernelContiguous(benchmark::State& state) {
   state.counters["entries/s"] = benchmark::Counter(static_cast<double>(state.iterations()) * n, benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_WakeKernelContiguous);
+
+#ifdef SONODEM_WAKE_AVX512
+// The AVX-512 row kernel on contiguous neighbours (partners 0..n-1, no shifts), all within r_c:
+// the ceiling for the same code in the full step.
+static void BM_WakeRowAvx512Contiguous(benchmark::State& state) {
+  const int n = 352;
+  std::mt19937_64 rng(4);
+  std::normal_distribution<double> g;
+  const Drag drag = Drag::make(DragLaw::oseen, Gas{});
+  std::vector<double> storage(8 * n + 8);
+  double* rec = storage.data() + (8 - (reinterpret_cast<std::uintptr_t>(storage.data()) / 8) % 8) % 8;
+  for (int q = 0; q < n; ++q) {
+    Vec3 d{g(rng), g(rng), g(rng)};
+    d = (0.5e-3 * std::cbrt(std::uniform_real_distribution<double>(0.001, 1.0)(rng)) / norm(d)) * d;  // inside r_c
+    const WakeSource s = make_wake_source({0.2 * g(rng), 0.01 * g(rng), 0.01 * g(rng)}, 0.8e-6, drag);
+    const double r[8] = {d.x, d.y, d.z, s.e_u.x, s.e_u.y, s.e_u.z, s.k, s.a0};
+    std::copy(r, r + 8, rec + 8 * q);
+  }
+  std::vector<std::uint32_t> partner(n + 8);
+  for (int q = 0; q < n + 8; ++q) partner[q] = static_cast<std::uint32_t>(q % n);
+  std::vector<double> zero(n + 8, 0.0);
+  std::uint64_t pairs = 0;
+  double xi = 0.0;
+  for (auto _ : state) {
+    double w[3];
+    xi += 1e-15;
+    pairs += avx512::wake_row(rec, partner.data(), zero.data(), zero.data(), zero.data(), xi, 0.0, 0.0, 0, n,
+                              0.576e-3 * 0.576e-3, -1.0, w);
+    benchmark::DoNotOptimize(w[0] + w[1] + w[2]);
+  }
+  state.counters["pairs/s"] = benchmark::Counter(static_cast<double>(pairs), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_WakeRowAvx512Contiguous);
+#endif

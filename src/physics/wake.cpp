@@ -1,5 +1,9 @@
 #include "physics/wake.hpp"
 
+// GCC 12 warns about the undefined pass-through operand inside its own AVX-512 intrinsics.
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#include "physics/wake_avx512.hpp"
+
 #include <limits>
 
 namespace sonodem {
@@ -7,6 +11,7 @@ namespace sonodem {
 namespace {
 constexpr std::size_t kParallelThreshold = 256;
 
+#ifndef SONODEM_WAKE_AVX512
 // Everything the row kernel reads; restrict-qualified so that the compiler keeps it in registers.
 struct WakeRowData {
   const std::uint32_t* __restrict partner;
@@ -68,6 +73,7 @@ std::uint64_t wake_row(const WakeRowData& d, std::size_t i, std::int64_t kb, std
   w[0] = wx; w[1] = wy; w[2] = wz;
   return count;
 }
+#endif
 }  // namespace
 
 void Wake::accumulate(const EffectContext& ctx, EffectSums& sums) const {
@@ -83,7 +89,23 @@ void Wake::accumulate(const EffectContext& ctx, EffectSums& sums) const {
   const double rc2 = params_.cutoff_m > 0.0 ? params_.cutoff_m * params_.cutoff_m : std::numeric_limits<double>::max();
   const NeighbourList& nl = ctx.neighbours;
   std::uint64_t evaluated = 0;
-
+#ifdef SONODEM_WAKE_AVX512
+  // One 64-byte record per source (see wake_avx512.hpp), 64-byte aligned.
+  records_.resize(8 * n + 8);
+  double* rec = records_.data() + (8 - (reinterpret_cast<std::uintptr_t>(records_.data()) / 8) % 8) % 8;
+  for (std::size_t j = 0; j < n; ++j) {
+    double* r = rec + 8 * j;
+    r[0] = p.x[j]; r[1] = p.y[j]; r[2] = p.z[j];
+    r[3] = eux_[j]; r[4] = euy_[j]; r[5] = euz_[j]; r[6] = k_[j]; r[7] = a0_[j];
+  }
+  auto row = [&](std::size_t i) -> std::uint64_t {
+    double w[3];
+    const std::uint64_t count = avx512::wake_row(rec, nl.partners(), nl.shift_x(), nl.shift_y(), nl.shift_z(), p.x[i],
+                                                 p.y[i], p.z[i], nl.begin(i), nl.end(i), rc2, sigma, w);
+    sums.wx[i] += w[0]; sums.wy[i] += w[1]; sums.wz[i] += w[2];
+    return count;
+  };
+#else
   // Gather: each i sums its own partners in list order, so the result does not depend on how
   // the rows are split between threads.
   const WakeRowData d{nl.partners(), nl.shift_x(), nl.shift_y(), nl.shift_z(), p.x.data(), p.y.data(), p.z.data(),
@@ -95,6 +117,7 @@ void Wake::accumulate(const EffectContext& ctx, EffectSums& sums) const {
     sums.wx[i] += w[0]; sums.wy[i] += w[1]; sums.wz[i] += w[2];
     return count;
   };
+#endif
   // A parallel region costs microseconds even when it runs on one thread: small systems
   // (pair cases, which run many in parallel) stay serial.
   if (n >= kParallelThreshold) {

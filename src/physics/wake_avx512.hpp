@@ -1,0 +1,108 @@
+#pragma once
+// AVX-512 row kernel of the wake (MODEL.md section 5), used where the compiler targets AVX-512F
+// and DQ. Each source is one 64-byte record {x, y, z, e_Ux, e_Uy, e_Uz, k, A0}: eight partners are
+// eight aligned loads and an 8x8 transpose in registers instead of eight gathers, and exp is
+// evaluated inline (no call that spills every vector register). Same formulas and masking as
+// the portable loop in wake.cpp; the test Wake.GatherKernelMatchesReferenceForm covers both.
+#if defined(__AVX512F__) && defined(__AVX512DQ__) && !defined(SONODEM_NO_AVX512)
+#define SONODEM_WAKE_AVX512 1
+#include <immintrin.h>
+
+#include <cstdint>
+
+namespace sonodem::avx512 {
+
+// exp(x) for -700 <= x <= 0: 2^n P(r), r = x - n ln 2 (Cody-Waite), P the degree-12 Taylor
+// polynomial; relative error below 4e-16 on the whole range (checked against std::exp).
+inline __m512d exp_nonpositive(__m512d x) {
+  x = _mm512_max_pd(x, _mm512_set1_pd(-700.0));
+  const __m512d n = _mm512_roundscale_pd(_mm512_mul_pd(x, _mm512_set1_pd(1.4426950408889634)),
+                                         _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC);
+  __m512d r = _mm512_fnmadd_pd(n, _mm512_set1_pd(0.6931471803691238), x);
+  r = _mm512_fnmadd_pd(n, _mm512_set1_pd(1.9082149292705877e-10), r);
+  static constexpr double c[] = {1.0 / 479001600.0, 1.0 / 39916800.0, 1.0 / 3628800.0, 1.0 / 362880.0,
+                                 1.0 / 40320.0,     1.0 / 5040.0,     1.0 / 720.0,     1.0 / 120.0,
+                                 1.0 / 24.0,        1.0 / 6.0,        0.5,             1.0,
+                                 1.0};
+  __m512d p = _mm512_set1_pd(c[0]);
+  for (int k = 1; k < 13; ++k) p = _mm512_fmadd_pd(p, r, _mm512_set1_pd(c[k]));
+  const __m512i bits = _mm512_slli_epi64(_mm512_add_epi64(_mm512_cvtpd_epi64(n), _mm512_set1_epi64(1023)), 52);
+  return _mm512_mul_pd(p, _mm512_castsi512_pd(bits));
+}
+
+// Transposes 8 records of 8 doubles (r[k] = record k) into 8 vectors of one field each.
+inline void transpose8(__m512d r[8]) {
+  __m512d t[8], u[8];
+  for (int k = 0; k < 4; ++k) {
+    t[2 * k] = _mm512_unpacklo_pd(r[2 * k], r[2 * k + 1]);
+    t[2 * k + 1] = _mm512_unpackhi_pd(r[2 * k], r[2 * k + 1]);
+  }
+  // u[0]: fields 0,4 of rows 0-3; u[1]: 2,6; u[2]: 1,5; u[3]: 3,7; u[4..7] the same for rows 4-7.
+  for (int h = 0; h < 2; ++h) {
+    u[4 * h + 0] = _mm512_shuffle_f64x2(t[4 * h + 0], t[4 * h + 2], 0x88);
+    u[4 * h + 1] = _mm512_shuffle_f64x2(t[4 * h + 0], t[4 * h + 2], 0xdd);
+    u[4 * h + 2] = _mm512_shuffle_f64x2(t[4 * h + 1], t[4 * h + 3], 0x88);
+    u[4 * h + 3] = _mm512_shuffle_f64x2(t[4 * h + 1], t[4 * h + 3], 0xdd);
+  }
+  r[0] = _mm512_shuffle_f64x2(u[0], u[4], 0x88);
+  r[4] = _mm512_shuffle_f64x2(u[0], u[4], 0xdd);
+  r[2] = _mm512_shuffle_f64x2(u[1], u[5], 0x88);
+  r[6] = _mm512_shuffle_f64x2(u[1], u[5], 0xdd);
+  r[1] = _mm512_shuffle_f64x2(u[2], u[6], 0x88);
+  r[5] = _mm512_shuffle_f64x2(u[2], u[6], 0xdd);
+  r[3] = _mm512_shuffle_f64x2(u[3], u[7], 0x88);
+  r[7] = _mm512_shuffle_f64x2(u[3], u[7], 0xdd);
+}
+
+// Wake at particle (xi, yi, zi) from entries kb .. ke-1; reads up to 7 entries of padding past ke.
+inline std::uint64_t wake_row(const double* __restrict rec, const std::uint32_t* __restrict partner,
+                              const double* __restrict sx, const double* __restrict sy, const double* __restrict sz,
+                              double xi, double yi, double zi, std::int64_t kb, std::int64_t ke, double rc2,
+                              double sigma, double* w) {
+  const __m512d vxi = _mm512_set1_pd(xi), vyi = _mm512_set1_pd(yi), vzi = _mm512_set1_pd(zi);
+  const __m512d one = _mm512_set1_pd(1.0), zero = _mm512_setzero_pd(), vrc2 = _mm512_set1_pd(rc2);
+  const __m512i lane = _mm512_set_epi64(7, 6, 5, 4, 3, 2, 1, 0);
+  __m512d ax = zero, ay = zero, az = zero;
+  std::uint64_t count = 0;
+  for (std::int64_t q = kb; q < ke; q += 8) {
+    __m512d r[8];
+    for (int k = 0; k < 8; ++k) r[k] = _mm512_load_pd(rec + 8 * static_cast<std::size_t>(partner[q + k]));
+    transpose8(r);  // r[0..7] = x, y, z, e_Ux, e_Uy, e_Uz, k, A0
+    const __m512d dx = _mm512_sub_pd(_mm512_sub_pd(vxi, r[0]), _mm512_loadu_pd(sx + q));
+    const __m512d dy = _mm512_sub_pd(_mm512_sub_pd(vyi, r[1]), _mm512_loadu_pd(sy + q));
+    const __m512d dz = _mm512_sub_pd(_mm512_sub_pd(vzi, r[2]), _mm512_loadu_pd(sz + q));
+    const __m512d r2 = _mm512_fmadd_pd(dx, dx, _mm512_fmadd_pd(dy, dy, _mm512_mul_pd(dz, dz)));
+    const __mmask8 valid = _mm512_cmplt_epi64_mask(lane, _mm512_set1_epi64(ke - q));
+    const __mmask8 inside = valid & _mm512_cmp_pd_mask(r2, vrc2, _CMP_LE_OQ) & _mm512_cmp_pd_mask(r[7], zero, _CMP_NEQ_OQ);
+    count += static_cast<std::uint64_t>(__builtin_popcount(inside));
+    const __m512d rr = _mm512_sqrt_pd(r2);
+    const __m512d inv_r = _mm512_maskz_div_pd(inside, one, rr);
+    const __m512d c = _mm512_mul_pd(_mm512_fmadd_pd(dx, r[3], _mm512_fmadd_pd(dy, r[4], _mm512_mul_pd(dz, r[5]))), inv_r);
+    const __m512d kr = _mm512_mul_pd(r[6], rr);
+    const __m512d a = _mm512_mul_pd(kr, _mm512_sub_pd(one, c));
+    const __m512d e = exp_nonpositive(_mm512_sub_pd(zero, a));
+    // 1 - E: the series to a^5 below a = 1e-3, where 1 - E would lose digits.
+    __m512d series = _mm512_set1_pd(1.0 / 120.0);
+    series = _mm512_fnmadd_pd(a, series, _mm512_set1_pd(1.0 / 24.0));
+    series = _mm512_fnmadd_pd(a, series, _mm512_set1_pd(1.0 / 6.0));
+    series = _mm512_fnmadd_pd(a, series, _mm512_set1_pd(0.5));
+    series = _mm512_mul_pd(a, _mm512_fnmadd_pd(a, series, one));
+    const __mmask8 small = _mm512_cmp_pd_mask(a, _mm512_set1_pd(1e-3), _CMP_LT_OQ);
+    const __m512d one_minus_e = _mm512_mask_blend_pd(small, _mm512_sub_pd(one, e), series);
+    const __m512d a0 = _mm512_maskz_mov_pd(inside, r[7]);
+    const __m512d w_r = _mm512_mul_pd(_mm512_mul_pd(a0, _mm512_mul_pd(inv_r, inv_r)),
+                                      _mm512_fnmadd_pd(_mm512_mul_pd(e, kr), _mm512_add_pd(one, c), one_minus_e));
+    const __m512d w_t = _mm512_mul_pd(_mm512_mul_pd(_mm512_set1_pd(sigma), a0), _mm512_mul_pd(_mm512_mul_pd(r[6], e), inv_r));
+    const __m512d radial = _mm512_mul_pd(_mm512_fmadd_pd(w_t, c, w_r), inv_r);
+    ax = _mm512_add_pd(ax, _mm512_fnmadd_pd(w_t, r[3], _mm512_mul_pd(radial, dx)));
+    ay = _mm512_add_pd(ay, _mm512_fnmadd_pd(w_t, r[4], _mm512_mul_pd(radial, dy)));
+    az = _mm512_add_pd(az, _mm512_fnmadd_pd(w_t, r[5], _mm512_mul_pd(radial, dz)));
+  }
+  w[0] = _mm512_reduce_add_pd(ax);
+  w[1] = _mm512_reduce_add_pd(ay);
+  w[2] = _mm512_reduce_add_pd(az);
+  return count;
+}
+
+}  // namespace sonodem::avx512
+#endif
