@@ -17,8 +17,13 @@ VolumeGeometry volume_geometry(const CaseDef& def) {
   VolumeGeometry g{};
   g.edge_m = std::cbrt(static_cast<double>(v.count) / v.concentration);
   g.cutoff_m = def.wake.cutoff_factor > 0.0 ? def.wake.cutoff_factor * v.radius_gm : def.wake.cutoff;
-  // Automatic skin: a tenth of the cutoff, at least 20 mean radii (see docs/performance.md).
-  g.skin_m = v.skin > 0.0 ? v.skin : std::max(0.1 * g.cutoff_m, 20.0 * v.radius_gm);
+  // Automatic skin: what the relative oscillation of large and small particles needs, 0.4 U0/omega
+  // (a fraction of the gas displacement amplitude), and at least a tenth of the cutoff; measured
+  // best for the paper's cases in docs/performance.md.
+  const Gas gas = make_gas(def);
+  const AcousticField field = make_field(def, gas);
+  g.skin_m = v.skin > 0.0 ? v.skin : std::max({0.1 * g.cutoff_m, 0.4 * std::abs(field.amplitude()) / field.omega(),
+                                               20.0 * v.radius_gm});
   return g;
 }
 

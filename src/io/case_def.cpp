@@ -67,7 +67,7 @@ const std::vector<KeySpec>& case_schema() {
       {"volume.sigma_g", FIELD(volume.sigma_g), "-", "Geometric standard deviation (1 = monodisperse).",
        closed(1.0, 10.0)},
       {"volume.density", FIELD(volume.density), "kg/m^3", "Particle density.", positive()},
-      {"volume.skin", FIELD(volume.skin), "m", "Verlet-list skin; 0 = automatic.", non_negative()},
+      {"volume.skin", FIELD(volume.skin), "m", "Verlet-list skin; 0 = automatic, max(0.1 r_c, 0.4 U0/omega).", non_negative()},
       {"output.trajectory_stride", FIELD(output.trajectory_stride), "steps", "Pair trajectory: a row every n steps.",
        closed(1, 1e9)},
       {"output.interval", FIELD(output.interval), "s", "Volume time series interval (simulated time).", positive()},
