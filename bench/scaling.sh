@@ -9,7 +9,8 @@ out=docs/bench/scaling-$(hostname -s 2>/dev/null || echo host)-${threads}t.csv
 mkdir -p docs/bench
 echo "n,threads,steps,wall_s,particle_steps_per_s,ns_per_particle_step,pair_evals_per_s,pairs_per_particle,builds,forces_s,neighbours_s,contacts_s,setup_s" > "$out"
 case=examples/flyash/142dB_2664_a432.toml
-for spec in 333:2000 2664:400 21312:60 170496:8; do
+# The same 500 steps (two acoustic periods, several list builds) for every N.
+for spec in 333:500 2664:500 21312:500 170496:500; do
   n=${spec%%:*} steps=${spec##*:}
   OMP_NUM_THREADS=$threads OMP_WAIT_POLICY=${OMP_WAIT_POLICY:-passive} ./build/bench/volume_scaling $case "$n" "$steps" wake.tangential=oseen | tee -a "$out"
 done

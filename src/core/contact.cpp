@@ -106,6 +106,15 @@ std::vector<ContactPair> find_swept_contacts(const StepStart& start, const Parti
       if (test(c.i, c.j)) out.push_back(c);
     return out;  // candidates are sorted
   }
+  if (!box.periodic) {  // open boxes: all pairs (pair cases and small systems)
+    std::vector<ContactPair> out;
+    const PairTester test{start, p, box};
+    const auto n = static_cast<std::uint32_t>(p.size());
+    for (std::uint32_t i = 0; i < n; ++i)
+      for (std::uint32_t j = i + 1; j < n; ++j)
+        if (test(i, j)) out.push_back({i, j});
+    return out;
+  }
   // Only displacement relative to the common motion can bring a pair together.
   const std::size_t n = p.size();
   Vec3 mean;

@@ -10,6 +10,23 @@ namespace sonodem {
 
 namespace {
 constexpr std::size_t kParallelThreshold = 256;
+constexpr std::uint32_t kShortRow = 8;  // below one vector of partners the scalar form is faster
+
+// Rows shorter than one vector (pair cases): the reference form, pair by pair.
+std::uint64_t wake_row_scalar(const NeighbourList& nl, const Particles& p, std::size_t i, const double* eux,
+                              const double* euy, const double* euz, const double* k, const double* a0, double rc2,
+                              double sigma, double* w) {
+  Vec3 sum;
+  std::uint64_t count = 0;
+  nl.for_each_partner(i, [&](std::uint32_t j, const Vec3& shift) {
+    const Vec3 r = p.position(i) - (p.position(j) + shift);
+    if (dot(r, r) > rc2 || a0[j] == 0.0) return;
+    sum += wake_velocity(r, WakeSource{{eux[j], euy[j], euz[j]}, k[j], a0[j]}, sigma);
+    ++count;
+  });
+  w[0] = sum.x; w[1] = sum.y; w[2] = sum.z;
+  return count;
+}
 
 #ifndef SONODEM_WAKE_AVX512
 // Everything the row kernel reads; restrict-qualified so that the compiler keeps it in registers.
@@ -90,17 +107,21 @@ void Wake::accumulate(const EffectContext& ctx, EffectSums& sums) const {
   const NeighbourList& nl = ctx.neighbours;
   std::uint64_t evaluated = 0;
 #ifdef SONODEM_WAKE_AVX512
-  // One 64-byte record per source (see wake_avx512.hpp), 64-byte aligned.
+  // One 64-byte record per source (see wake_avx512.hpp), 64-byte aligned; not needed when every
+  // row is short (fewer particles than one vector).
   records_.resize(8 * n + 8);
   double* rec = records_.data() + (8 - (reinterpret_cast<std::uintptr_t>(records_.data()) / 8) % 8) % 8;
-  for (std::size_t j = 0; j < n; ++j) {
+  for (std::size_t j = 0; j < n && n > kShortRow; ++j) {
     double* r = rec + 8 * j;
     r[0] = p.x[j]; r[1] = p.y[j]; r[2] = p.z[j];
     r[3] = eux_[j]; r[4] = euy_[j]; r[5] = euz_[j]; r[6] = k_[j]; r[7] = a0_[j];
   }
   auto row = [&](std::size_t i) -> std::uint64_t {
     double w[3];
-    const std::uint64_t count = avx512::wake_row(rec, nl.partners(), nl.shift_x(), nl.shift_y(), nl.shift_z(), p.x[i],
+    const std::uint64_t count =
+        nl.end(i) - nl.begin(i) < kShortRow
+            ? wake_row_scalar(nl, p, i, eux_.data(), euy_.data(), euz_.data(), k_.data(), a0_.data(), rc2, sigma, w)
+            : avx512::wake_row(rec, nl.partners(), nl.shift_x(), nl.shift_y(), nl.shift_z(), p.x[i],
                                                  p.y[i], p.z[i], nl.begin(i), nl.end(i), rc2, sigma, w);
     sums.wx[i] += w[0]; sums.wy[i] += w[1]; sums.wz[i] += w[2];
     return count;
@@ -112,7 +133,10 @@ void Wake::accumulate(const EffectContext& ctx, EffectSums& sums) const {
                       eux_.data(), euy_.data(), euz_.data(), k_.data(), a0_.data(), rc2, sigma};
   auto row = [&](std::size_t i) -> std::uint64_t {
     double w[3];
-    const std::uint64_t count = wake_row(d, i, static_cast<std::int64_t>(nl.begin(i)),
+    const std::uint64_t count =
+        nl.end(i) - nl.begin(i) < kShortRow
+            ? wake_row_scalar(nl, p, i, eux_.data(), euy_.data(), euz_.data(), k_.data(), a0_.data(), rc2, sigma, w)
+            : wake_row(d, i, static_cast<std::int64_t>(nl.begin(i)),
                                          static_cast<std::int64_t>(nl.end(i)), w);
     sums.wx[i] += w[0]; sums.wy[i] += w[1]; sums.wz[i] += w[2];
     return count;
