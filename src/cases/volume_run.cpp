@@ -139,7 +139,8 @@ int run_volume(const CaseDef& def, const VolumeRunOptions& opt) {
   VolumeRun run(def, opt.dir);
   fs::create_directories(opt.dir);
   std::ofstream(opt.dir / "case.toml") << run.case_text;
-  fs::remove(opt.dir / "checkpoint.bin");
+  fs::remove(opt.dir / "checkpoint.bin");  // a fresh run: nothing of an earlier one is kept
+  fs::remove_all(opt.dir / "snapshots");
   run.outputs->start(run.sim);
   return drive(run, opt);
 }

@@ -106,6 +106,8 @@ void Wake::accumulate(const EffectContext& ctx, EffectSums& sums) const {
   const double rc2 = params_.cutoff_m > 0.0 ? params_.cutoff_m * params_.cutoff_m : std::numeric_limits<double>::max();
   const NeighbourList& nl = ctx.neighbours;
   std::uint64_t evaluated = 0;
+  // Rows of at least one vector of partners go to the vector kernel. Each i sums its own partners
+  // in list order (a gather), so the result does not depend on how rows are split among threads.
 #ifdef SONODEM_WAKE_AVX512
   // One 64-byte record per source (see wake_avx512.hpp), 64-byte aligned; not needed when every
   // row is short (fewer particles than one vector).
@@ -116,32 +118,24 @@ void Wake::accumulate(const EffectContext& ctx, EffectSums& sums) const {
     r[0] = p.x[j]; r[1] = p.y[j]; r[2] = p.z[j];
     r[3] = eux_[j]; r[4] = euy_[j]; r[5] = euz_[j]; r[6] = k_[j]; r[7] = a0_[j];
   }
-  auto row = [&](std::size_t i) -> std::uint64_t {
-    double w[3];
-    const std::uint64_t count =
-        nl.end(i) - nl.begin(i) < kShortRow
-            ? wake_row_scalar(nl, p, i, eux_.data(), euy_.data(), euz_.data(), k_.data(), a0_.data(), rc2, sigma, w)
-            : avx512::wake_row(rec, nl.partners(), nl.shift_x(), nl.shift_y(), nl.shift_z(), p.x[i],
-                                                 p.y[i], p.z[i], nl.begin(i), nl.end(i), rc2, sigma, w);
-    sums.wx[i] += w[0]; sums.wy[i] += w[1]; sums.wz[i] += w[2];
-    return count;
+  auto long_row = [&](std::size_t i, double* w) {
+    return avx512::wake_row(rec, nl.partners(), nl.shift_x(), nl.shift_y(), nl.shift_z(), p.x[i], p.y[i], p.z[i],
+                            nl.begin(i), nl.end(i), rc2, sigma, w);
   };
 #else
-  // Gather: each i sums its own partners in list order, so the result does not depend on how
-  // the rows are split between threads.
   const WakeRowData d{nl.partners(), nl.shift_x(), nl.shift_y(), nl.shift_z(), p.x.data(), p.y.data(), p.z.data(),
                       eux_.data(), euy_.data(), euz_.data(), k_.data(), a0_.data(), rc2, sigma};
+  auto long_row = [&](std::size_t i, double* w) { return wake_row(d, i, nl.begin(i), nl.end(i), w); };
+#endif
   auto row = [&](std::size_t i) -> std::uint64_t {
     double w[3];
     const std::uint64_t count =
         nl.end(i) - nl.begin(i) < kShortRow
             ? wake_row_scalar(nl, p, i, eux_.data(), euy_.data(), euz_.data(), k_.data(), a0_.data(), rc2, sigma, w)
-            : wake_row(d, i, static_cast<std::int64_t>(nl.begin(i)),
-                                         static_cast<std::int64_t>(nl.end(i)), w);
+            : long_row(i, w);
     sums.wx[i] += w[0]; sums.wy[i] += w[1]; sums.wz[i] += w[2];
     return count;
   };
-#endif
   // A parallel region costs microseconds even when it runs on one thread: small systems
   // (pair cases, which run many in parallel) stay serial.
   if (n >= kParallelThreshold) {
