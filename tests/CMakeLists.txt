@@ -62,7 +62,10 @@ set_tests_properties(cli.plot PROPERTIES FIXTURES_REQUIRED vtk_run PASS_REGULAR_
 add_test(NAME cli.run_json
   COMMAND /usr/bin/python3 -c "import json,sys; d=json.load(open(sys.argv[1])); assert d['version'] and d['conventions']['wake.tangential']=='paper' and d['config']['volume.count']==300 and d['status']=='complete'; print('run.json ok')" ${CMAKE_CURRENT_BINARY_DIR}/vtk_run/run.json)
 set_tests_properties(cli.run_json PROPERTIES FIXTURES_REQUIRED vtk_run PASS_REGULAR_EXPRESSION "run.json ok")
+add_test(NAME cli.volume_output_formats COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/check_outputs.py ${CMAKE_CURRENT_BINARY_DIR}/vtk_run)
+set_tests_properties(cli.volume_output_formats PROPERTIES FIXTURES_REQUIRED vtk_run PASS_REGULAR_EXPRESSION "outputs ok")
 
+# One OpenMP thread for every test registered above (see ONE_THREAD).
 get_property(all_tests DIRECTORY PROPERTY TESTS)
 foreach(t ${all_tests})
   set_property(TEST ${t} APPEND PROPERTY ENVIRONMENT OMP_NUM_THREADS=1)
