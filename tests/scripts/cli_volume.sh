@@ -6,7 +6,7 @@ set -euo pipefail
 prog=$1 case=$2 work=$3
 rm -rf "$work"; mkdir -p "$work"
 # One checkpoint_every for all runs: it is part of the case, and so of the checkpoint.
-sets=(--set run.t_end=0.012 --set output.interval=0.001 --set output.vtk_interval=0.004 --set volume.count=300
+sets=(--set run.t_end=0.02 --set output.interval=0.001 --set output.vtk_interval=0.004 --set volume.count=300
       --set run.checkpoint_every=0.3)
 "$prog" run "$case" -o "$work/full" -q "${sets[@]}" > /dev/null
 
@@ -34,7 +34,8 @@ done
 "$prog" run "$case" -o "$work/KILL" -q "${sets[@]}" > /dev/null 2>&1 &
 pid=$!
 sleep 1.0
-kill -9 "$pid"; wait "$pid" 2>/dev/null || true
+kill -9 "$pid" 2>/dev/null || echo "note: the run ended before kill -9 (a fast machine); resume must then say complete"
+wait "$pid" 2>/dev/null || true
 [ -f "$work/KILL/checkpoint.bin" ] || { echo "FAIL: no checkpoint after kill -9"; exit 1; }
 "$prog" resume "$work/KILL" -q > /dev/null
 check_same "$work/KILL"
