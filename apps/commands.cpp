@@ -4,10 +4,13 @@
 
 #include <cstdlib>
 #include <fstream>
+#include <limits>
 
 #include "cases/pair_sweep.hpp"
 #include "cases/volume_run.hpp"
 #include "io/config.hpp"
+#include "io/run_info.hpp"
+#include "physics/acoustic_field.hpp"
 
 namespace sonodem::app {
 
@@ -36,6 +39,13 @@ int run_pair_case(const CaseDef& def, const fs::path& out_dir) {
     out << fmt::format("{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.6g}\n", s.t, s.x1.x, s.x1.y, s.x1.z,
                        s.x2.x, s.x2.y, s.x2.z, s.separation, s.angle_deg);
   });
+  const Gas gas{def.gas.viscosity, def.gas.density, def.gas.sound_speed};
+  RunInfo info{{{"u0_m_s", def.acoustic.u0 ? *def.acoustic.u0 : velocity_amplitude_from_spl(*def.acoustic.spl, gas)},
+                {"dt_s", time_step(def)},
+                {"steps", static_cast<double>(r.steps)},
+                {"t_agg_s", r.agglomerated ? r.t_agg_s : std::numeric_limits<double>::quiet_NaN()}},  // null in JSON
+               r.agglomerated ? "complete: agglomerated" : "complete: not agglomerated"};
+  write_run_json(out_dir / "run.json", def, info);
   if (r.agglomerated)
     fmt::print("agglomeration time: {:.3f} ms ({} steps)\n", r.t_agg_s * 1e3, r.steps);
   else
