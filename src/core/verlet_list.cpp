@@ -25,13 +25,18 @@ struct Grid {
 };
 
 // One block of rows [i0, i1): wake partners within `wake_r`, contact candidates (j > i) within
-// R_i + R_j + skin, found within `search_r` of i.
+// R_i + R_j + skin, found within `search_r` of i. Each visited cell is a contiguous range of
+// particles (they are sorted by cell): its distances are computed in one vectorisable pass, then
+// the partners are appended.
 void build_rows(const Particles& p, const Box& box, const Grid& g, double wake_r, double search_r, double skin,
                 std::size_t i0, std::size_t i1, NeighbourList& out, std::vector<ContactPair>& contacts) {
   const double L = box.edge, wake_r2 = wake_r * wake_r, search_r2 = search_r * search_r;
+  const double *__restrict px = p.x.data(), *__restrict py = p.y.data(), *__restrict pz = p.z.data();
+  const double* __restrict radius = p.radius.data();
+  std::vector<double> r2(64);
   out.clear();
   for (std::size_t i = i0; i < i1; ++i) {
-    const double xi = p.x[i], yi = p.y[i], zi = p.z[i];
+    const double xi = px[i], yi = py[i], zi = pz[i];
     const int a = g.coord(xi), b = g.coord(yi), c = g.coord(zi);
     for (int na = a - g.reach; na <= a + g.reach; ++na) {
       const int wa = floor_div(na, g.n);
@@ -46,13 +51,21 @@ void build_rows(const Particles& p, const Box& box, const Grid& g, double wake_r
           const Vec3 shift{wa * L, wb * L, wc * L};
           const bool zero_shift = wa == 0 && wb == 0 && wc == 0;
           const std::size_t cell = g.index(na - wa * g.n, nb - wb * g.n, nc - wc * g.n);
-          for (std::uint32_t j = g.start[cell]; j < g.start[cell + 1]; ++j) {
+          const std::uint32_t jb = g.start[cell], m = g.start[cell + 1] - jb;
+          if (r2.size() < m) r2.resize(m);
+          double* __restrict d2 = r2.data();
+          const double sxi = xi - shift.x, syi = yi - shift.y, szi = zi - shift.z;
+#pragma omp simd
+          for (std::uint32_t t = 0; t < m; ++t) {
+            const double dx = sxi - px[jb + t], dy = syi - py[jb + t], dz = szi - pz[jb + t];
+            d2[t] = dx * dx + dy * dy + dz * dz;
+          }
+          for (std::uint32_t t = 0; t < m; ++t) {
+            const std::uint32_t j = jb + t;
             if (zero_shift && j == i) continue;
-            const double dx = xi - p.x[j] - shift.x, dy = yi - p.y[j] - shift.y, dz = zi - p.z[j] - shift.z;
-            const double r2 = dx * dx + dy * dy + dz * dz;
-            if (r2 <= wake_r2) out.add(j, shift);
-            const double contact = p.radius[i] + p.radius[j] + skin;
-            if (j > i && r2 <= contact * contact) contacts.push_back({static_cast<std::uint32_t>(i), j});
+            if (d2[t] <= wake_r2) out.add(j, shift);
+            const double contact = radius[i] + radius[j] + skin;
+            if (j > i && d2[t] <= contact * contact) contacts.push_back({static_cast<std::uint32_t>(i), j});
           }
         }
       }
