@@ -2,6 +2,7 @@
 // and what is accepted; `--set` parses by the key's declared type.
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <fstream>
 
 #include "io/config.hpp"
@@ -127,4 +128,14 @@ TEST(Config, EveryKeyIsDocumented) {
   const std::string text((std::istreambuf_iterator<char>(docs)), std::istreambuf_iterator<char>());
   for (const auto& spec : case_schema())
     EXPECT_NE(text.find("`" + std::string(spec.key) + "`"), std::string::npos) << spec.key;
+}
+
+TEST(Config, EveryExampleLoads) {
+  int n = 0;
+  for (const auto& entry : std::filesystem::recursive_directory_iterator(SONODEM_SOURCE_DIR "/examples")) {
+    if (entry.path().extension() != ".toml") continue;
+    EXPECT_EQ(error_of([&] { load_case(entry.path()); }), "") << entry.path();
+    ++n;
+  }
+  EXPECT_GE(n, 6);
 }
