@@ -139,3 +139,27 @@ TEST(Config, EveryExampleLoads) {
   }
   EXPECT_GE(n, 6);
 }
+
+TEST(Config, EveryKeyAppearsInACommentedExample) {
+  // Each key `section.name` must be written (or shown commented out) under [section] in at least
+  // one example, so that every key has a commented example of its use.
+  std::vector<std::string> texts;
+  for (const auto& entry : std::filesystem::recursive_directory_iterator(SONODEM_SOURCE_DIR "/examples")) {
+    if (entry.path().extension() != ".toml") continue;
+    std::ifstream in(entry.path());
+    texts.emplace_back((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  }
+  for (const auto& spec : case_schema()) {
+    const std::string key(spec.key);
+    const std::string section = "[" + key.substr(0, key.find('.')) + "]", name = key.substr(key.find('.') + 1);
+    bool found = false;
+    for (const auto& t : texts) {
+      const auto s = t.find("\n" + section);
+      if (s == std::string::npos) continue;
+      const auto next = t.find("\n[", s + 1);
+      const std::string body = t.substr(s, next == std::string::npos ? std::string::npos : next - s);
+      found = found || body.find("\n" + name + " =") != std::string::npos || body.find("\n# " + name + " =") != std::string::npos;
+    }
+    EXPECT_TRUE(found) << key << " appears in no example";
+  }
+}
