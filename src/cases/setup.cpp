@@ -26,7 +26,7 @@ EffectList make_effects(const CaseDef& def, const Gas& gas, double wake_cutoff_m
     effects.push_back(std::make_unique<BodyForces>(BodyForceParams{def.body.gravity, def.body.buoyancy, def.body.g}, gas));
   if (def.wake.enabled)
     effects.push_back(std::make_unique<Wake>(WakeParams{tangential_convention(def), wake_cutoff_m}));
-  if (def.radiation_pressure.enabled) effects.push_back(std::make_unique<RadiationPressure>());
+  if (def.radiation_pressure.enabled) effects.push_back(std::make_unique<RadiationPressure>(wake_cutoff_m));
   return effects;
 }
 

@@ -29,8 +29,10 @@ void RadiationPressure::accumulate(const EffectContext& ctx, EffectSums& sums) c
   for (std::size_t m = 0; m < p.size(); ++m) {
     Vec3 f;
     ctx.neighbours.for_each_partner(m, [&](std::uint32_t n, const Vec3& shift) {
+      const Vec3 r = p.position(m) - (p.position(n) + shift);
+      if (cutoff_m_ > 0.0 && dot(r, r) > cutoff_m_ * cutoff_m_) return;
       const double k = radiation_pressure_coupling(ctx.gas.density, p.radius[m], p.radius[n], w[m], w[n]);
-      f += radiation_pressure_force(p.position(m) - (p.position(n) + shift), k);
+      f += radiation_pressure_force(r, k);
     });
     sums.fx[m] += f.x; sums.fy[m] += f.y; sums.fz[m] += f.z;
   }

@@ -27,8 +27,14 @@ double radiation_pressure_coupling(double gas_density, double r_m, double r_n, s
 
 class RadiationPressure final : public Effect {
  public:
+  // cutoff_m: pairs farther apart are left out (the case's r_c; 0 = none). Needed in volumes,
+  // where the neighbour list also holds the pairs within the skin beyond r_c.
+  explicit RadiationPressure(double cutoff_m = 0.0) : cutoff_m_(cutoff_m) {}
   std::string_view name() const override { return "radiation_pressure"; }
   void accumulate(const EffectContext& ctx, EffectSums& sums) const override;
+
+ private:
+  double cutoff_m_;
 };
 
 }  // namespace sonodem

@@ -65,3 +65,21 @@ TEST(RadiationPressure, FallsOffAsInverseFourthPower) {
   EXPECT_NEAR(norm(near) / norm(far), 16.0, 1e-10);
   EXPECT_NEAR(norm(near - 16.0 * far), 0.0, 1e-12 * norm(near));  // same direction
 }
+
+TEST(RadiationPressure, CutoffLeavesOutDistantPairs) {
+  auto force_on_0 = [](double cutoff) {
+    PhysicsSet ps = bare_physics(1000.0, 0.44);
+    ps.effects.push_back(std::make_unique<RadiationPressure>(cutoff));
+    Particles p;
+    p.push_back({0, 0, 0}, {}, 2e-6, 2400, 0);
+    p.push_back({30e-6, 0, 0}, {}, 2e-6, 2400, 1);
+    p.push_back({-90e-6, 0, 0}, {}, 2e-6, 2400, 2);
+    Simulation sim(p, Box::open(), std::move(ps), IntegratorKind::exponential, 1e-6);
+    sim.evaluate(0.0);
+    return p.mass(0) * sim.rates().ax[0];
+  };
+  const double k = coupling(2e-6, 2e-6);
+  EXPECT_NEAR(force_on_0(50e-6), radiation_pressure_force({-30e-6, 0, 0}, k).x, 1e-25);
+  EXPECT_NEAR(force_on_0(0.0),
+              radiation_pressure_force({-30e-6, 0, 0}, k).x + radiation_pressure_force({90e-6, 0, 0}, k).x, 1e-25);
+}
