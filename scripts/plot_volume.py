@@ -1,6 +1,7 @@
 #!/usr/bin/python3
-"""Plots of a volume run directory (`sonodem plot DIR`): N/N0 against time, and the size
-distribution at several times. Usage: plot_volume.py DIR"""
+"""Plots of a volume run directory (`sonodem plot DIR`): N/N0 against time, the size distribution
+at several times, and, when VTK snapshots exist (output.vtk_interval > 0, N <= 3000), the
+orientation of the pairs within r_c relative to the acoustic axis. Usage: plot_volume.py DIR"""
 import csv
 import json
 import sys
@@ -16,6 +17,55 @@ import numpy as np  # noqa: E402
 def read(path):
     with open(path) as f:
         return list(csv.DictReader(f))
+
+
+def orientation(d, info, out):
+    """Fraction of the pairs within r_c that are side by side (|cos theta| < 0.1) or aligned with
+    the acoustic axis (|cos theta| > 0.9), per VTK snapshot; isotropic pairs give 0.1 each."""
+    import xml.etree.ElementTree as ET
+    pvd = d / "particles.pvd"
+    derived = info.get("derived", {})
+    if not pvd.exists() or "box_edge_m" not in derived:
+        return False
+    edge, rc = derived["box_edge_m"], derived["wake_cutoff_m"]
+    times, side, aligned = [], [], []
+    for e in ET.parse(pvd).getroot().find("Collection").findall("DataSet"):
+        text = (d / e.get("file")).read_text()
+        points = text.split("<Points>", 1)[1]
+        block = points.split(">", 1)[1].split("</DataArray>", 1)[0]  # after the DataArray tag
+        x = np.array(block.split(), dtype=float).reshape(-1, 3)
+        if len(x) > 3000:
+            return False  # O(N^2) per snapshot: only for small volumes
+        base = x[:, None, :] - x[None, :, :]
+        base -= edge * np.round(base / edge)
+        reach = int(np.ceil(rc / edge))
+        total = s_count = a_count = 0
+        for a in range(-reach, reach + 1):
+            for b in range(-reach, reach + 1):
+                for c in range(-reach, reach + 1):
+                    dd = base + edge * np.array([a, b, c])
+                    r = np.linalg.norm(dd, axis=2)
+                    m = (r <= rc) & (r > 0)
+                    cos = np.abs(dd[..., 0]) / np.where(r > 0, r, 1.0)
+                    total += m.sum()
+                    s_count += (m & (cos < 0.1)).sum()
+                    a_count += (m & (cos > 0.9)).sum()
+        times.append(float(e.get("timestep")))
+        side.append(s_count / max(total, 1))
+        aligned.append(a_count / max(total, 1))
+    fig, ax = plt.subplots(figsize=(6.5, 4.2))
+    ax.plot(times, side, "o-", label="side by side, |cos θ| < 0.1")
+    ax.plot(times, aligned, "s-", label="along the axis, |cos θ| > 0.9")
+    ax.axhline(0.1, color="grey", lw=0.8, ls=":", label="isotropic")
+    ax.set_xlabel("time t [s]")
+    ax.set_ylabel("fraction of pairs within r_c")
+    ax.set_ylim(0, 1)
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    ax.set_title("Pair orientation relative to the acoustic axis", fontsize=9)
+    fig.tight_layout()
+    fig.savefig(out, dpi=130)
+    return True
 
 
 def main(run_dir):
@@ -59,6 +109,8 @@ def main(run_dir):
     ax.legend(fontsize=8)
     fig.tight_layout()
     fig.savefig(d / "size_distribution.png", dpi=130)
+    if orientation(d, info, d / "orientation.png"):
+        print(f"orientation: {d / 'orientation.png'}")
 
 
 if __name__ == "__main__":

@@ -58,7 +58,7 @@ set_tests_properties(cli.volume_outputs_run PROPERTIES FIXTURES_SETUP vtk_run PA
 add_test(NAME cli.vtk_read_back COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/check_vtk.py ${CMAKE_CURRENT_BINARY_DIR}/vtk_run)
 set_tests_properties(cli.vtk_read_back PROPERTIES FIXTURES_REQUIRED vtk_run PASS_REGULAR_EXPRESSION "read back with vtkXMLPolyDataReader")
 add_test(NAME cli.plot COMMAND sonodem plot ${CMAKE_CURRENT_BINARY_DIR}/vtk_run)
-set_tests_properties(cli.plot PROPERTIES FIXTURES_REQUIRED vtk_run PASS_REGULAR_EXPRESSION "n_over_n0.png")
+set_tests_properties(cli.plot PROPERTIES FIXTURES_REQUIRED vtk_run PASS_REGULAR_EXPRESSION "orientation: .*orientation.png\nplots: .*n_over_n0.png")
 add_test(NAME cli.run_json
   COMMAND /usr/bin/python3 -c "import json,sys; d=json.load(open(sys.argv[1])); assert d['version'] and d['conventions']['wake.tangential']=='paper' and d['config']['volume.count']==300 and d['status']=='complete'; print('run.json ok')" ${CMAKE_CURRENT_BINARY_DIR}/vtk_run/run.json)
 set_tests_properties(cli.run_json PROPERTIES FIXTURES_REQUIRED vtk_run PASS_REGULAR_EXPRESSION "run.json ok")
