@@ -74,7 +74,8 @@ struct VolumeRun {
   }
 };
 
-void print_timing(const Simulation& sim, double wall_s, std::int64_t steps_run, std::size_t n) {
+// Rates over this process's part of the run (a resumed run's counters include earlier parts).
+void print_timing(const Simulation& sim, double wall_s, std::int64_t steps_run, std::uint64_t pairs_run, std::size_t n) {
   const auto& t = sim.phase_times();
   double sum = 0.0;
   for (double s : t.seconds) sum += s;
@@ -84,9 +85,8 @@ void print_timing(const Simulation& sim, double wall_s, std::int64_t steps_run, 
     fmt::print(stderr, "{:<12} {:>10.2f} {:>6.1f}%\n", PhaseTimes::name(k), t.seconds[k], 100 * t.seconds[k] / std::max(sum, 1e-300));
   fmt::print(stderr, "{:<12} {:>10.2f} {:>6.1f}%\n", "other", std::max(0.0, wall_s - sum),
              100 * std::max(0.0, wall_s - sum) / std::max(wall_s, 1e-300));
-  fmt::print(stderr, "wake pair evaluations: {:.3e} ({:.3e} per second of loop time)\n",
-             static_cast<double>(sim.counters().pair_evaluations),
-             static_cast<double>(sim.counters().pair_evaluations) / std::max(wall_s, 1e-300));
+  fmt::print(stderr, "wake pair evaluations: {:.3e} in this run ({:.3e} per second of loop time)\n",
+             static_cast<double>(pairs_run), static_cast<double>(pairs_run) / std::max(wall_s, 1e-300));
   const NeighbourList& nl = sim.neighbour_list();
   fmt::print(stderr, "neighbour-list builds: {}; list now {} partners ({:.1f} per particle)\n",
              sim.counters().neighbour_builds, nl.entries(),
@@ -101,6 +101,7 @@ int drive(VolumeRun& run, const VolumeRunOptions& opt) {
   const auto start = std::chrono::steady_clock::now();
   auto last_checkpoint = start;
   const std::int64_t first_step = sim.counters().steps;
+  const std::uint64_t first_pairs = sim.counters().pair_evaluations;
   run.write_info("running");
   while (sim.counters().steps < run.total_steps) {
     sim.step();
@@ -126,7 +127,9 @@ int drive(VolumeRun& run, const VolumeRunOptions& opt) {
   run.checkpoint();
   run.write_info("complete");
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  if (!opt.quiet) print_timing(sim, wall, sim.counters().steps - first_step, sim.particles().size());
+  if (!opt.quiet)
+    print_timing(sim, wall, sim.counters().steps - first_step, sim.counters().pair_evaluations - first_pairs,
+                 sim.particles().size());
   fmt::print("t = {:g} s: N/N0 = {:.4f} ({} of {} particles, {} merges); outputs in {}\n", sim.time(),
              static_cast<double>(sim.particles().size()) / static_cast<double>(n0), sim.particles().size(), n0,
              sim.counters().merges, run.dir.string());
