@@ -8,6 +8,7 @@ void Rates::resize(std::size_t n) {
   for (auto* v : {&ux, &uy, &uz, &beta, &ax, &ay, &az}) v->assign(n, 0.0);
 }
 
+// MODEL.md 7, "exponential": exact solution over dt [s] of dv/dt = beta (u* - v) + a_ext.
 void exponential_step(Particles& p, const Rates& r, double dt, double frame_dx) {
   const std::size_t n = p.size();
   for (std::size_t i = 0; i < n; ++i) {
@@ -26,6 +27,7 @@ void exponential_step(Particles& p, const Rates& r, double dt, double frame_dx) 
   }
 }
 
+// MODEL.md 7, "verlet": v += h a(x, v), a = beta (u* - v) + a_ext [m/s^2], h [s].
 void verlet_kick(Particles& p, const Rates& r, double h) {
   for (std::size_t i = 0; i < p.size(); ++i) {
     p.vx[i] += h * (r.beta[i] * (r.ux[i] - p.vx[i]) + r.ax[i]);

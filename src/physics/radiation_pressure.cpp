@@ -2,6 +2,7 @@
 
 namespace sonodem {
 
+// MODEL.md 6: W / A = mu - 1 with mu = 1 / (1 - i omega tau) (dimensionless).
 std::complex<double> relative_oscillation(double omega_rad_s, double tau_s) {
   const std::complex<double> mu = 1.0 / std::complex<double>(1.0, -omega_rad_s * tau_s);
   return mu - 1.0;
@@ -13,6 +14,7 @@ double radiation_pressure_coupling(double gas_density, double r_m, double r_n, s
   return kPi * gas_density * r_m * r_m * r_m * r_n * r_n * r_n * mean_product;
 }
 
+// MODEL.md 6: F = (3K/r^4)[(5 cos^2 theta - 1) e_r - 2 cos theta e_x] [N], r [m], K [N m^4].
 Vec3 radiation_pressure_force(const Vec3& r, double coupling_k) {
   const double rr = norm(r);
   const double c = r.x / rr;  // cos theta, theta from the acoustic axis e_x

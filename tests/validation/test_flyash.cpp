@@ -21,6 +21,7 @@ TEST(Flyash, NumberFallsAndVolumeIsConserved) {
   std::printf("N/N0 after %.3f s: %.4f (%lld merges)\n", sim.time(), n_over_n0,
               static_cast<long long>(sim.counters().merges));
   EXPECT_LT(n_over_n0, 0.99);
-  EXPECT_EQ(sim.particles().size() + static_cast<std::size_t>(sim.counters().merges) >= 333, true);
+  // Every merge event removes at least one particle.
+  EXPECT_LE(sim.particles().size() + static_cast<std::size_t>(sim.counters().merges), 333u);
   EXPECT_NEAR(total_volume(), v0, 1e-13 * v0);
 }
