@@ -1,5 +1,7 @@
 #include "cases/setup.hpp"
 
+#include <fmt/format.h>
+
 #include "physics/body_forces.hpp"
 #include "physics/radiation_pressure.hpp"
 
@@ -26,7 +28,11 @@ EffectList make_effects(const CaseDef& def, const Gas& gas, double wake_cutoff_m
     effects.push_back(std::make_unique<BodyForces>(BodyForceParams{def.body.gravity, def.body.buoyancy, def.body.g}, gas));
   if (def.wake.enabled)
     effects.push_back(std::make_unique<Wake>(WakeParams{tangential_convention(def), wake_cutoff_m}));
-  if (def.radiation_pressure.enabled) effects.push_back(std::make_unique<RadiationPressure>(wake_cutoff_m));
+  if (def.radiation_pressure.enabled) {
+    auto rp = make_radiation_pressure(def.radiation_pressure.model, gas, 2.0 * kPi * def.acoustic.frequency, wake_cutoff_m);
+    if (!rp) throw ConfigError(fmt::format("radiation_pressure.model = \"{}\" is not registered", def.radiation_pressure.model));
+    effects.push_back(std::move(rp));
+  }
   return effects;
 }
 

@@ -48,7 +48,10 @@ struct WakeDef {
   double cutoff_factor = 0.0;        // a: r_c = a R_pm for volume cases; 0 = use wake.cutoff
 };
 
-struct RadiationDef { bool enabled = false; };
+struct RadiationDef {
+  bool enabled = false;
+  std::string model = "viscous";  // "viscous" (docs/model.md 6.1) | "inviscid" (6.2)
+};
 
 struct BodyDef {
   bool gravity = true;
