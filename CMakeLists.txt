@@ -48,6 +48,7 @@ add_library(sonodem_core
   src/cases/volume_run.cpp
   src/io/progress.cpp
   src/cases/stats.cpp
+  src/cases/validation.cpp
 )
 target_include_directories(sonodem_core PUBLIC src)
 # The wake kernel needs glibc's vector exp (libmvec), which GCC only calls under -ffast-math.

@@ -1,13 +1,12 @@
-// `sonodem validate`: the paper's two-particle experiment (Table 1) in both tangential
-// conventions, with the statistics of the paper's Eq. 25.
+// `sonodem validate`: the paper's two-particle experiment (Table 1) as the experiments of
+// src/cases/validation.cpp, with the statistics of the paper's Eq. 25 and the paper's finding on
+// mutual radiation pressure in one line.
 #include <fmt/format.h>
 
-#include <charconv>
-#include <fstream>
+#include <algorithm>
 
 #include "apps/commands.hpp"
-#include "cases/pair_sweep.hpp"
-#include "cases/stats.hpp"
+#include "cases/validation.hpp"
 #include "io/config.hpp"
 
 namespace sonodem::app {
@@ -16,115 +15,118 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::vector<double> numeric_column(const CsvTable& t, const std::string& name) {
-  const int c = t.column(name);
-  if (c < 0) throw ConfigError(fmt::format("validation table: missing column '{}'", name));
-  std::vector<double> out;
-  for (const auto& row : t.rows) {
-    const std::string& s = row[static_cast<std::size_t>(c)];
-    double v = 0.0;
-    if (std::from_chars(s.data(), s.data() + s.size(), v).ec != std::errc())
-      throw ConfigError(fmt::format("validation table: column {} = '{}' is not a number", name, s));
-    out.push_back(v);
-  }
-  return out;
-}
-
-struct Series {
-  std::string label;
-  std::vector<PairResult> results;
-};
-
-// (ref - t)/ref when against experiment (Eq. 25); (t - ref)/ref against a model column.
-DeviationStats stats_against(const std::vector<double>& ref, const std::vector<double>& t, bool experiment,
-                             std::vector<std::size_t>* missing, const std::vector<PairResult>* res = nullptr) {
-  std::vector<double> d;
-  for (std::size_t k = 0; k < ref.size(); ++k) {
-    if (res && !(*res)[k].agglomerated) {
-      if (missing) missing->push_back(k + 1);
-      continue;
-    }
-    d.push_back(experiment ? (ref[k] - t[k]) / ref[k] : (t[k] - ref[k]) / ref[k]);
-  }
-  return deviation_stats(d);
-}
-
-std::vector<double> times_ms(const std::vector<PairResult>& r) {
-  std::vector<double> t;
-  for (const auto& x : r) t.push_back(x.agglomerated ? x.t_agg_s * 1e3 : 0.0);
-  return t;
-}
-
-void print_stats_line(const std::string& label, const DeviationStats& s, const std::vector<std::size_t>& missing) {
-  fmt::print("  {:<24} {:>3}  {:>+8.1f}%  {:>7.1f}%  {:>8.1f}%", label, s.count, 100 * s.mean, 100 * s.sd,
-             100 * s.mean_abs);
-  if (!missing.empty()) fmt::print("   ({} not agglomerated: rows {})", missing.size(), fmt::join(missing, ", "));
+void print_stats_line(const std::string& label, const Comparison& c) {
+  const auto& s = c.stats;
+  fmt::print("  {:<34} {:>3}  {:>+8.1f}%  {:>7.1f}%  {:>8.1f}%  {:>+8.2f}% (row {})", label, s.count, 100 * s.mean,
+             100 * s.sd, 100 * s.mean_abs, 100 * c.worst, c.worst_row);
+  if (!c.missing_rows.empty())
+    fmt::print("   ({} not agglomerated: rows {})", c.missing_rows.size(), fmt::join(c.missing_rows, ", "));
   fmt::print("\n");
+}
+
+void print_stats_header(const char* title) {
+  fmt::print("{}\n  {:<34} {:>3}  {:>9}  {:>8}  {:>9}  {:>9}\n", title, "source", "n", "mean", "SD", "mean|e|", "worst");
+}
+
+void print_rows(const Table1Validation& v, const std::vector<double>& t_exp, const std::vector<double>& dem,
+                const std::vector<double>& dem_mpre) {
+  const CsvTable& t = v.table;
+  fmt::print("{:>4} {:>6} {:>6} {:>6} {:>8} | {:>9} {:>9} |", "row", "f_Hz", "r_um", "theta", "t_exp", "paper",
+             "paper+M");
+  for (const auto& run : v.runs) fmt::print(" {:>9}", run.experiment.key);
+  fmt::print("\n");
+  for (std::size_t k = 0; k < t.rows.size(); ++k) {
+    fmt::print("{:>4} {:>6} {:>6} {:>6} {:>8.2f} | {:>9.2f} {:>9.2f} |", k + 1, t.rows[k][t.column("f_hz")],
+               t.rows[k][t.column("r_um")], t.rows[k][t.column("theta_deg")], t_exp[k], dem[k], dem_mpre[k]);
+    for (const auto& run : v.runs) {
+      const PairResult& r = run.results[k];
+      fmt::print(" {:>9}", r.agglomerated ? fmt::format("{:.2f}", r.t_agg_s * 1e3) : "--");
+    }
+    fmt::print("\n");
+  }
+  fmt::print("(times in ms; paper / paper+M = the paper's Orth+AWK / Orth+AWK+MPRE; -- = not agglomerated by "
+             "run.t_end)\n");
+}
+
+const ExperimentRun* find_run(const Table1Validation& v, const std::string& key) {
+  for (const auto& r : v.runs)
+    if (r.experiment.key == key) return &r;
+  return nullptr;
+}
+
+// The paper's headline: adding the radiation pressure lengthens the times and worsens Eq. 25.
+void print_finding(const Table1Validation& v, const std::vector<double>& t_exp, const std::vector<double>& dem,
+                   const std::vector<double>& dem_mpre) {
+  const ExperimentRun *without = find_run(v, "paper"), *with = find_run(v, "mpre");
+  if (!without || !with) return;
+  auto ratio_range = [](const std::vector<double>& a, const std::vector<double>& b) {
+    std::vector<double> r;
+    for (std::size_t k = 0; k < a.size(); ++k)
+      if (a[k] > 0.0 && b[k] > 0.0) r.push_back(b[k] / a[k]);
+    if (r.empty()) return std::string("n/a");
+    return fmt::format("{:.1f}-{:.1f}x", *std::min_element(r.begin(), r.end()), *std::max_element(r.begin(), r.end()));
+  };
+  const auto ours = times_ms(without->results), ours_m = times_ms(with->results);
+  const auto e_dem = compare_times(t_exp, dem, true), e_dem_m = compare_times(t_exp, dem_mpre, true);
+  const auto e_ours = compare_times(t_exp, ours, true, &without->results);
+  const auto e_ours_m = compare_times(t_exp, ours_m, true, &with->results);
+  fmt::print("\nThe paper's finding: mutual radiation pressure (MPRE) worsens the agreement with experiment.\n");
+  fmt::print("  {:<10} times with MPRE / without: {:>9}   Eq. 25 mean: {:+.1f}% -> {:+.1f}%   SD: {:.1f}% -> {:.1f}%\n",
+             "paper DEM", ratio_range(dem, dem_mpre), 100 * e_dem.stats.mean, 100 * e_dem_m.stats.mean,
+             100 * e_dem.stats.sd, 100 * e_dem_m.stats.sd);
+  fmt::print("  {:<10} times with MPRE / without: {:>9}   Eq. 25 mean: {:+.1f}% -> {:+.1f}%   SD: {:.1f}% -> {:.1f}%\n",
+             "sonodem", ratio_range(ours, ours_m), 100 * e_ours.stats.mean, 100 * e_ours_m.stats.mean,
+             100 * e_ours.stats.sd, 100 * e_ours_m.stats.sd);
+}
+
+void print_statistics(const Table1Validation& v, const std::vector<double>& t_exp, const std::vector<double>& dem,
+                      const std::vector<double>& dem_mpre) {
+  print_stats_header("\nAgainst experiment, (t_exp - t)/t_exp (the paper's Eq. 25):");
+  print_stats_line("paper DEM, Orth+AWK", compare_times(t_exp, dem, true));
+  print_stats_line("paper DEM, Orth+AWK+MPRE", compare_times(t_exp, dem_mpre, true));
+  for (const auto& run : v.runs)
+    print_stats_line("sonodem, " + run.experiment.label, compare_times(t_exp, times_ms(run.results), true, &run.results));
+
+  print_stats_header("\nAgainst the paper's DEM for the same physics, (t - t_paper)/t_paper:");
+  for (const auto& run : v.runs) {
+    const auto ref = numeric_column(v.table, run.experiment.paper_column, "validation table");
+    print_stats_line(fmt::format("{} vs {}", run.experiment.key, run.experiment.paper_column),
+                     compare_times(ref, times_ms(run.results), false, &run.results));
+  }
+  print_stats_header("\nAgainst the specification's own times (docs/model.md 9), (t - t_spec)/t_spec:");
+  for (const auto& run : v.runs) {
+    if (run.experiment.spec_column.empty() || v.table.column(run.experiment.spec_column) < 0) continue;
+    const auto ref = numeric_column(v.table, run.experiment.spec_column, "validation table");
+    print_stats_line(fmt::format("{} vs {}", run.experiment.key, run.experiment.spec_column),
+                     compare_times(ref, times_ms(run.results), false, &run.results));
+  }
 }
 
 }  // namespace
 
 int cmd_validate(const fs::path& out_dir, const fs::path& case_file, const fs::path& table_file, bool plots) {
   const CsvTable table = read_csv(table_file);
-  const auto t_exp = numeric_column(table, "t_exp_ms");
-  const auto t_paper = numeric_column(table, "t_dem_ms");
-  const int spec_col = table.column("t_spec_ms");
-
-  std::vector<Series> series;
-  for (const char* convention : {"paper", "oseen"}) {
-    const CaseDef base = load_case(case_file, {std::string("wake.tangential=") + convention});
-    series.push_back({convention, run_pair_cases(pair_cases_from_table(base, table, table_file.string()))});
-  }
-  const auto t_ours = times_ms(series[0].results), t_oseen = times_ms(series[1].results);
+  const auto t_exp = numeric_column(table, "t_exp_ms", table_file.string());
+  const auto dem = numeric_column(table, "t_dem_ms", table_file.string());
+  const auto dem_mpre = numeric_column(table, "t_dem_mpre_ms", table_file.string());
+  const Table1Validation v = run_table1_validation(load_case(case_file), table, table_file.string());
 
   fmt::print("Two-particle agglomeration times, Table 1 of the paper ({} rows; base case {})\n", table.rows.size(),
              case_file.string());
-  fmt::print("{:>4} {:>6} {:>6} {:>6} {:>8} {:>9} {:>12} {:>12}\n", "row", "f_Hz", "r_um", "theta", "t_exp", "t_paper",
-             "ours(paper)", "ours(oseen)");
-  auto shown = [](const PairResult& r) { return r.agglomerated ? fmt::format("{:.2f}", r.t_agg_s * 1e3) : "--"; };
-  for (std::size_t k = 0; k < table.rows.size(); ++k) {
-    const auto& row = table.rows[k];
-    fmt::print("{:>4} {:>6} {:>6} {:>6} {:>8.2f} {:>9.2f} {:>12} {:>12}\n", k + 1, row[table.column("f_hz")],
-               row[table.column("r_um")], row[table.column("theta_deg")], t_exp[k], t_paper[k],
-               shown(series[0].results[k]), shown(series[1].results[k]));
-  }
-  fmt::print("(times in ms; -- = not agglomerated by run.t_end)\n\n");
+  print_rows(v, t_exp, dem, dem_mpre);
+  print_statistics(v, t_exp, dem, dem_mpre);
+  print_finding(v, t_exp, dem, dem_mpre);
 
-  fmt::print("Against experiment, (t_exp - t)/t_exp (the paper's Eq. 25):\n");
-  fmt::print("  {:<24} {:>3}  {:>9}  {:>8}  {:>9}\n", "source", "n", "mean", "SD", "mean|e|");
-  std::vector<std::size_t> none, miss_p, miss_o, miss_p2, miss_o2;
-  print_stats_line("paper DEM (t_dem_ms)", stats_against(t_exp, t_paper, true, nullptr), none);
-  const auto sp = stats_against(t_exp, t_ours, true, &miss_p, &series[0].results);
-  print_stats_line("sonodem, paper conv.", sp, miss_p);
-  const auto so = stats_against(t_exp, t_oseen, true, &miss_o, &series[1].results);
-  print_stats_line("sonodem, oseen conv.", so, miss_o);
-  fmt::print("\nAgainst the paper's DEM, (t - t_paper)/t_paper:\n");
-  print_stats_line("sonodem, paper conv.", stats_against(t_paper, t_ours, false, &miss_p2, &series[0].results), miss_p2);
-  print_stats_line("sonodem, oseen conv.", stats_against(t_paper, t_oseen, false, &miss_o2, &series[1].results), miss_o2);
-  if (spec_col >= 0) {
-    std::vector<std::size_t> m;
-    const auto ss = stats_against(numeric_column(table, "t_spec_ms"), t_ours, false, &m, &series[0].results);
-    fmt::print("\nAgainst MODEL.md's own times, (t - t_spec)/t_spec:\n");
-    print_stats_line("sonodem, paper conv.", ss, m);
-  }
-
-  // The table as CSV, then the plots.
-  CsvTable out = table;
-  out.header.push_back("t_sonodem_paper_ms");
-  out.header.push_back("t_sonodem_oseen_ms");
-  for (std::size_t k = 0; k < out.rows.size(); ++k) {
-    out.rows[k].push_back(series[0].results[k].agglomerated ? fmt::format("{:.4f}", t_ours[k]) : "");
-    out.rows[k].push_back(series[1].results[k].agglomerated ? fmt::format("{:.4f}", t_oseen[k]) : "");
-  }
   const fs::path csv = out_dir / "validation.csv";
-  write_csv(csv, out);
+  write_csv(csv, v.output_table());
   fmt::print("\ntable: {}\n", csv.string());
   if (!plots) return 0;
   if (run_python(source_dir() / "scripts/plot_validation.py", {csv.string(), out_dir.string()}) != 0) {
     fmt::print(stderr, "sonodem: error: plotting failed (needs /usr/bin/python3 with matplotlib)\n");
     return 1;
   }
-  fmt::print("plots: {}, {}\n", (out_dir / "agglomeration_time.png").string(), (out_dir / "deviation.png").string());
+  fmt::print("plots: {}, {}, {}\n", (out_dir / "agglomeration_time.png").string(), (out_dir / "deviation.png").string(),
+             (out_dir / "deviation_mpre.png").string());
   return 0;
 }
 

@@ -1,6 +1,7 @@
 #!/usr/bin/python3
-"""Plots of `sonodem validate`: agglomeration time against frequency, and the relative deviation
-from experiment per row (the paper's Figure 3). Usage: plot_validation.py validation.csv OUT_DIR"""
+"""Plots of `sonodem validate`: agglomeration time against frequency, the relative deviation
+from experiment per row without mutual radiation pressure (the paper's Figure 3a) and with it
+(Figure 3b). Usage: plot_validation.py validation.csv OUT_DIR"""
 import csv
 import sys
 from pathlib import Path
@@ -27,8 +28,12 @@ def main(csv_path, out_dir):
         ("sonodem, paper convention", column(rows, "t_sonodem_paper_ms"), dict(marker="^", color="tab:red")),
         ("sonodem, oseen convention", column(rows, "t_sonodem_oseen_ms"), dict(marker="v", color="tab:green")),
     ]
+    mpre = [
+        ("paper DEM + MPRE", column(rows, "t_dem_mpre_ms"), dict(marker="D", color="tab:purple", mfc="none")),
+        ("sonodem + MPRE (viscous)", column(rows, "t_sonodem_mpre_ms"), dict(marker="D", color="tab:orange")),
+    ]
     fig, ax = plt.subplots(figsize=(7, 4.5))
-    for label, t, style in series:
+    for label, t, style in series + mpre:
         ok = ~np.isnan(t)
         ax.plot(f[ok], t[ok], ls="none", ms=6, label=f"{label} ({ok.sum()} rows)", **style)
     ax.set_xscale("log")
@@ -43,22 +48,30 @@ def main(csv_path, out_dir):
     fig.savefig(out / "agglomeration_time.png", dpi=130)
 
     t_exp = series[0][1]
+    deviation_bars(rows, t_exp, series[1:], "Relative deviation from experiment per row, Orth+AWK "
+                   "(× = did not agglomerate)", out / "deviation.png")
+    deviation_bars(rows, t_exp, mpre, "With mutual radiation pressure, Orth+AWK+MPRE (the paper's Figure 3b)",
+                   out / "deviation_mpre.png")
+
+
+def deviation_bars(rows, t_exp, series, title, path):
     fig, ax = plt.subplots(figsize=(9, 4.5))
     x = np.arange(len(rows))
-    width = 0.27
-    for k, (label, t, style) in enumerate(series[1:]):
+    width = 0.8 / len(series)
+    for k, (label, t, style) in enumerate(series):
         dev = 100 * (t_exp - t) / t_exp
-        ax.bar(x + (k - 1) * width, np.nan_to_num(dev), width, label=label, color=style["color"])
+        offset = (k - (len(series) - 1) / 2) * width
+        ax.bar(x + offset, np.nan_to_num(dev), width, label=label, color=style["color"])
         for i in np.where(np.isnan(dev))[0]:
-            ax.text(x[i] + (k - 1) * width, 0, "×", ha="center", va="bottom", color=style["color"], fontsize=8)
+            ax.text(x[i] + offset, 0, "×", ha="center", va="bottom", color=style["color"], fontsize=8)
     ax.axhline(0, color="k", lw=0.8)
     ax.set_xticks(x, [f"{int(r['f_hz'])}\n{r['theta_deg']}°" for r in rows], fontsize=7)
     ax.set_xlabel("row: frequency [Hz] and initial angle")
     ax.set_ylabel("(t_exp − t) / t_exp [%]")
-    ax.set_title("Relative deviation from experiment per row (× = did not agglomerate)")
+    ax.set_title(title, fontsize=10)
     ax.legend(fontsize=8)
     fig.tight_layout()
-    fig.savefig(out / "deviation.png", dpi=130)
+    fig.savefig(path, dpi=130)
 
 
 if __name__ == "__main__":

@@ -40,6 +40,12 @@ add_test(NAME cli.exit_status
   COMMAND ${CMAKE_COMMAND} -DPROG=$<TARGET_FILE:sonodem> -DCASE=${EX} -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_exit_status.cmake)
 add_test(NAME cli.pair_run COMMAND sonodem run ${EX} -o ${CMAKE_CURRENT_BINARY_DIR}/cli_pair_run)
 set_tests_properties(cli.pair_run PROPERTIES PASS_REGULAR_EXPRESSION "agglomeration time: 14\\.6[0-9]+ ms")
+add_test(NAME cli.pair_run_radiation_pressure COMMAND sonodem run ${EX} --set radiation_pressure.enabled=true -o ${CMAKE_CURRENT_BINARY_DIR}/cli_pair_mpre)
+set_tests_properties(cli.pair_run_radiation_pressure PROPERTIES PASS_REGULAR_EXPRESSION "agglomeration time: 66\\.[0-9]+ ms")
+# The main job: all three experiments, the paper's finding in the summary, the MPRE column and plot.
+add_test(NAME cli.validate COMMAND sonodem validate -o ${CMAKE_CURRENT_BINARY_DIR}/cli_validate)
+set_tests_properties(cli.validate PROPERTIES PASS_REGULAR_EXPRESSION
+  "Orth\\+AWK\\+MPRE \\(viscous\\) +20 +-[0-9.]+%.*mpre vs t_spec_mpre_ms +20 .*The paper's finding.*sonodem +times with MPRE / without.*deviation_mpre.png")
 add_test(NAME cli.set_string_without_quotes COMMAND sonodem run ${EX} --set wake.tangential=oseen --set run.t_end=0.02 -o ${CMAKE_CURRENT_BINARY_DIR}/cli_oseen)
 set_tests_properties(cli.set_string_without_quotes PROPERTIES PASS_REGULAR_EXPRESSION "agglomeration time: 14\\.6[0-9]+ ms")
 add_test(NAME cli.pairs_batch

@@ -1,6 +1,7 @@
-// Table 1 of the paper (../shared/data/gonzalez2003_pairs.csv, copied to examples/): the
-// specification's own times t_spec_ms must be reproduced within 5 % with the defaults
-// (paper tangential convention), and the conventions must behave as MODEL.md 5 and 12 say.
+// Table 1 of the paper (examples/gonzalez2003/table1.csv): the specification's own times t_spec_ms
+// must be reproduced within 5 % with the defaults (paper tangential convention), t_spec_mpre_ms
+// with the viscous radiation pressure on, and the conventions must behave as docs/model.md 5 and
+// 12 say.
 #include <gtest/gtest.h>
 
 #include "cases/pair_sweep.hpp"
@@ -31,6 +32,29 @@ TEST(Table1, PaperConventionWithinFivePercentOfSpecification) {
   for (std::size_t k = 0; k < results.size(); ++k) {
     ASSERT_TRUE(results[k].agglomerated) << "row " << k + 1;
     EXPECT_NEAR(results[k].t_agg_s * 1e3, spec[k], 0.05 * spec[k]) << "row " << k + 1;
+  }
+}
+
+TEST(Table1, ViscousRadiationPressureWithinFivePercentOfSpecification) {
+  const CsvTable table = read_csv(kTable);
+  const auto spec = column(table, "t_spec_mpre_ms"), without = column(table, "t_spec_ms");
+  const auto results = run_all({"radiation_pressure.enabled=true"});
+  ASSERT_EQ(results.size(), 20u);
+  for (std::size_t k = 0; k < results.size(); ++k) {
+    ASSERT_TRUE(results[k].agglomerated) << "row " << k + 1;
+    EXPECT_NEAR(results[k].t_agg_s * 1e3, spec[k], 0.05 * spec[k]) << "row " << k + 1;
+    EXPECT_GT(results[k].t_agg_s * 1e3, 1.4 * without[k]) << "row " << k + 1 << ": the force delays every pair";
+  }
+}
+
+TEST(Table1, InviscidRadiationPressureHardlyMatters) {
+  // docs/model.md 6.2: about 1e5 times weaker than 6.1: the times stay within 1 % of those without it
+  // (it matters only in the last micrometres before contact, where 1/r^4 is largest).
+  const auto without = run_all({});
+  const auto inviscid = run_all({"radiation_pressure.enabled=true", "radiation_pressure.model=inviscid"});
+  for (std::size_t k = 0; k < without.size(); ++k) {
+    ASSERT_TRUE(inviscid[k].agglomerated) << "row " << k + 1;
+    EXPECT_NEAR(inviscid[k].t_agg_s, without[k].t_agg_s, 0.01 * without[k].t_agg_s) << "row " << k + 1;
   }
 }
 
