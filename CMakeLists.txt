@@ -29,6 +29,7 @@ endif()
 add_library(sonodem_core
   src/physics/acoustic_field.cpp
   src/physics/radiation_pressure.cpp
+  src/physics/radiation_viscous_kernel.cpp
   src/physics/wake.cpp
   src/core/particles.cpp
   src/core/neighbours.cpp
@@ -53,7 +54,7 @@ add_library(sonodem_core
 target_include_directories(sonodem_core PUBLIC src)
 # The wake kernel needs glibc's vector exp (libmvec), which GCC only calls under -ffast-math.
 # The file avoids infinities and NaNs on purpose; reductions run in a fixed order per particle.
-set_source_files_properties(src/physics/wake.cpp PROPERTIES COMPILE_OPTIONS "-ffast-math")
+set_source_files_properties(src/physics/wake.cpp src/physics/radiation_viscous_kernel.cpp PROPERTIES COMPILE_OPTIONS "-ffast-math")
 target_link_libraries(sonodem_core PUBLIC fmt::fmt OpenMP::OpenMP_CXX PRIVATE nlohmann_json::nlohmann_json)
 target_compile_definitions(sonodem_core PUBLIC SONODEM_VERSION="${PROJECT_VERSION}")
 

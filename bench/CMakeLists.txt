@@ -1,6 +1,6 @@
 find_package(benchmark REQUIRED)
 
-add_executable(sonodem_bench bench_wake.cpp bench_pair.cpp bench_volume.cpp)
+add_executable(sonodem_bench bench_wake.cpp bench_pair.cpp bench_volume.cpp bench_radiation.cpp)
 # The bare kernel is compiled like the wake kernel (vector exp needs -ffast-math).
 set_source_files_properties(bench_wake.cpp PROPERTIES COMPILE_OPTIONS "-ffast-math")
 target_link_libraries(sonodem_bench PRIVATE sonodem_config sonodem_core benchmark::benchmark_main)

@@ -2,6 +2,8 @@
 
 #include <array>
 
+#include "physics/radiation_viscous_kernel.hpp"
+
 namespace sonodem {
 
 using cd = std::complex<double>;
@@ -112,15 +114,43 @@ void RadiationPressure<Evaluator>::accumulate(const EffectContext& ctx, EffectSu
   }
   const double rc2 = cutoff_m_ > 0.0 ? cutoff_m_ * cutoff_m_ : 0.0;
   const NeighbourList& nl = ctx.neighbours;
-  auto row = [&](std::size_t m) -> std::uint64_t {
-    Vec3 f;
+  // The exact scalar form over one row; `only_below_m2` > 0 restricts it to r^2 below that.
+  auto scalar_row = [&](std::size_t m, double only_below_m2, Vec3& f) -> std::uint64_t {
     std::uint64_t count = 0;
     nl.for_each_partner(m, [&](std::uint32_t j, const Vec3& shift) {
       const Vec3 r = p.position(m) - (p.position(j) + shift);
-      if (rc2 > 0.0 && dot(r, r) > rc2) return;
+      const double r2 = dot(r, r);
+      if ((rc2 > 0.0 && r2 > rc2) || (only_below_m2 > 0.0 && r2 >= only_below_m2) || r2 == 0.0) return;
       f += eval_.force(r, strength_[m], strength_[j]);
       ++count;
     });
+    return count;
+  };
+  ViscousRowData kernel{};
+  bool use_kernel = false;
+  if constexpr (Evaluator::kRowKernel) {
+    // The kernel's series in k_a r need k_a r_c < 0.1: true for any box far below the wavelength.
+    use_kernel = rc2 > 0.0 && eval_.medium.k_acoustic * cutoff_m_ < 0.1 && n > NeighbourList::kPadding;
+    if (use_kernel) {
+      strength_re_.resize(n); strength_im_.resize(n);
+      for (std::size_t j = 0; j < n; ++j) { strength_re_[j] = strength_[j].real(); strength_im_[j] = strength_[j].imag(); }
+      kernel = {nl.partners(), nl.shift_x(), nl.shift_y(), nl.shift_z(), p.x.data(), p.y.data(), p.z.data(),
+                strength_re_.data(), strength_im_.data(), rc2, eval_.medium.delta,
+                viscous_kernel_near_m(eval_.medium.delta), eval_.medium.k_acoustic,
+                3.0 / (8.0 * kPi * eval_.medium.omega * eval_.medium.omega * eval_.medium.gas_density)};
+    }
+  }
+  auto row = [&](std::size_t m) -> std::uint64_t {
+    Vec3 f;
+    std::uint64_t count = 0;
+    if (use_kernel && nl.end(m) - nl.begin(m) >= NeighbourList::kPadding) {
+      const ViscousRowResult res = viscous_radiation_row(kernel, static_cast<std::uint32_t>(m), nl.begin(m), nl.end(m));
+      f = {res.f[0], res.f[1], res.f[2]};
+      count = res.evaluated;
+      if (res.near > 0) count += scalar_row(m, kernel.near_m * kernel.near_m, f);
+    } else {
+      count = scalar_row(m, 0.0, f);
+    }
     sums.fx[m] += f.x; sums.fy[m] += f.y; sums.fz[m] += f.z;
     return count;
   };

@@ -38,6 +38,7 @@ Vec3 radiation_pressure_force(const Vec3& r, double coupling_k);
 
 struct InviscidRadiation {
   static constexpr std::string_view kName = "inviscid";
+  static constexpr bool kRowKernel = false;
   RadiationMedium medium;
   // D = -2 pi i omega rho_g R^3 W [N] (G = 0): 6.1's far field with these strengths is 6.2.
   std::complex<double> strength(double radius_m, std::complex<double> w_m_s) const;
@@ -52,6 +53,7 @@ struct InviscidRadiation {
 // F on m = f_r e_r + 2 c P (c e_r - e_x)        (f_r > 0 repels; f_theta = P sin 2 theta)
 struct ViscousRadiation {
   static constexpr std::string_view kName = "viscous";
+  static constexpr bool kRowKernel = true;  // long rows go to radiation_viscous_kernel
   RadiationMedium medium;
   std::complex<double> strength(double radius_m, std::complex<double> w_m_s) const;
   Vec3 force(const Vec3& r, std::complex<double> d_m, std::complex<double> d_n) const;
@@ -79,6 +81,7 @@ class RadiationPressure final : public Effect {
   Evaluator eval_;
   double cutoff_m_;
   mutable std::vector<std::complex<double>> strength_;  // D_j [N], scratch
+  mutable std::vector<double> strength_re_, strength_im_;  // the same for the row kernel
 };
 
 // The registered forms by name ("viscous", "inviscid"); nullptr for an unknown name.

@@ -6,6 +6,9 @@
 
 #include "helpers.hpp"
 #include "physics/radiation_pressure.hpp"
+#include "physics/radiation_viscous_kernel.hpp"
+
+#include <random>
 
 using namespace sonodem;
 using namespace sonodem::test;
@@ -188,4 +191,44 @@ TEST(RadiationPressureEffect, CutoffLeavesOutDistantPairs) {
   const double near = v.force({-30e-6, 0, 0}, d, d).x, far = v.force({90e-6, 0, 0}, d, d).x;
   EXPECT_NEAR(force_on_0(50e-6), near, 1e-12 * std::abs(near));
   EXPECT_NEAR(force_on_0(0.0), near + far, 1e-12 * std::abs(near));
+}
+
+TEST(ViscousRadiationKernel, RowKernelMatchesTheExactFormPairByPair) {
+  // The volume kernel (closed form, inline exp and sincos, series in k_a r) against the exact
+  // scalar form, one pair per row so that each pair is checked on its own, from r = delta/4 to 12 delta.
+  const ViscousRadiation v = viscous();
+  const double delta = v.medium.delta;
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(-1.0, 1.0), radius(0.3e-6, 5e-6);
+  Particles p;
+  p.push_back({0, 0, 0}, {}, 2e-6, kRho, 0);
+  std::vector<cd> d{v.strength(2e-6, slip(2e-6))};
+  const int n = 400;
+  for (int k = 1; k <= n; ++k) {
+    Vec3 x{u(rng), u(rng), u(rng)};
+    x = (delta * (0.25 + 11.75 * (k - 1.0) / (n - 1)) / norm(x)) * x;
+    const double r = radius(rng);
+    p.push_back(x, {}, r, kRho, k);
+    d.push_back(v.strength(r, slip(r)));
+  }
+  std::vector<double> dre, dim;
+  for (const cd& z : d) { dre.push_back(z.real()); dim.push_back(z.imag()); }
+  std::vector<std::uint32_t> partner(n + 8);
+  for (int k = 0; k < n + 8; ++k) partner[k] = static_cast<std::uint32_t>(1 + k % n);
+  const std::vector<double> zero(n + 8, 0.0);
+  const ViscousRowData data{partner.data(), zero.data(), zero.data(), zero.data(), p.x.data(), p.y.data(), p.z.data(),
+                            dre.data(), dim.data(), 1.0, delta, viscous_kernel_near_m(delta), v.medium.k_acoustic,
+                            3.0 / (8.0 * kPi * kOmega * kOmega * air().density)};
+  double worst = 0.0;
+  for (int k = 0; k < n; ++k) {
+    const ViscousRowResult res = viscous_radiation_row(data, 0, k, k + 1);
+    const Vec3 exact = v.force(p.position(0) - p.position(k + 1), d[0], d[k + 1]);
+    if (res.near == 1) continue;  // left to the exact form: only the very first pair, at delta/4
+    ASSERT_EQ(res.evaluated, 1u) << k;
+    worst = std::max(worst, norm(Vec3{res.f[0], res.f[1], res.f[2]} - exact) / norm(exact));
+  }
+  EXPECT_LT(worst, 1e-11);
+  // A whole row: the same sum as pair by pair, pairs below delta/4 counted as near.
+  const ViscousRowResult all = viscous_radiation_row(data, 0, 0, n);
+  EXPECT_EQ(all.evaluated + all.near, static_cast<std::uint64_t>(n));
 }

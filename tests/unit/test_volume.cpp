@@ -2,6 +2,8 @@
 // periodic images, merging in 3D, thread-count independence and resume.
 #include <gtest/gtest.h>
 
+#include "physics/radiation_pressure.hpp"
+
 #include <omp.h>
 
 #include <algorithm>
@@ -163,6 +165,41 @@ TEST(Volume, StateHashIndependentOfThreadCount) {
   EXPECT_GT(m1, 0);  // merges happen, so merging is covered too
   EXPECT_EQ(m1, m2);
   EXPECT_EQ(one, two);
+}
+
+TEST(Volume, RadiationPressureThreadIndependentAndWithinTheCutoff) {
+  // docs/model.md 6.1 in 3D: unlike particles, the row kernel with its exact near-field fallback.
+  CaseDef def = dense_case(100);
+  apply_override(def, "radiation_pressure.enabled=true");
+  std::int64_t m1 = 0, m2 = 0;
+  const std::uint64_t one = hash_after(def, 1, &m1), two = hash_after(def, 2, &m2);
+  EXPECT_EQ(m1, m2);
+  EXPECT_EQ(one, two);
+  CaseDef without = dense_case(100);
+  std::int64_t m0 = 0;
+  EXPECT_NE(hash_after(without, 1, &m0), one);  // the force acts
+}
+
+TEST(Volume, RadiationPressureSumsWithVerletListEqualBruteForce) {
+  const double edge = 1e-3, cutoff = 0.6e-3;
+  Particles p = random_particles(300, edge, 9);
+  auto forces = [&](bool verlet) {
+    PhysicsSet ps = bare_physics(1400.0, 1.2, DragLaw::oseen);
+    ps.effects.push_back(make_radiation_pressure("viscous", ps.gas, ps.field.omega(), cutoff));
+    std::unique_ptr<NeighbourStrategy> strategy;
+    if (verlet) strategy = std::make_unique<VerletCellStrategy>(VerletParams{cutoff, 0.05e-3});
+    Simulation sim(p, Box::cube(edge), std::move(ps), IntegratorKind::exponential, 1e-6, std::move(strategy));
+    if (!verlet) sim.mutable_neighbour_list().build_brute_force(p, Box::cube(edge), cutoff);
+    sim.evaluate(0.0);
+    std::vector<std::pair<std::int64_t, Vec3>> by_id;
+    for (std::size_t i = 0; i < sim.particles().size(); ++i)
+      by_id.push_back({sim.particles().id[i], {sim.rates().ax[i], sim.rates().ay[i], sim.rates().az[i]}});
+    std::sort(by_id.begin(), by_id.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+    return by_id;
+  };
+  const auto fast = forces(true), slow = forces(false);
+  for (std::size_t k = 0; k < fast.size(); ++k)
+    EXPECT_NEAR(norm(fast[k].second - slow[k].second), 0.0, 1e-10 * norm(slow[k].second)) << "id " << fast[k].first;
 }
 
 TEST(Volume, ResumeEqualsUninterrupted) {
