@@ -42,6 +42,11 @@ add_test(NAME cli.pair_run COMMAND sonodem run ${EX} -o ${CMAKE_CURRENT_BINARY_D
 set_tests_properties(cli.pair_run PROPERTIES PASS_REGULAR_EXPRESSION "agglomeration time: 14\\.6[0-9]+ ms")
 add_test(NAME cli.pair_run_radiation_pressure COMMAND sonodem run ${EX} --set radiation_pressure.enabled=true -o ${CMAKE_CURRENT_BINARY_DIR}/cli_pair_mpre)
 set_tests_properties(cli.pair_run_radiation_pressure PROPERTIES PASS_REGULAR_EXPRESSION "agglomeration time: 66\\.[0-9]+ ms")
+add_test(NAME cli.pairs_radiation_pressure_against_spec
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/pairs_against_spec.py $<TARGET_FILE:sonodem> ${EX}
+          ${PROJECT_SOURCE_DIR}/examples/gonzalez2003/table1.csv ${CMAKE_CURRENT_BINARY_DIR}/pairs_mpre.csv t_spec_mpre_ms 0.05
+          --set radiation_pressure.enabled=true)
+set_tests_properties(cli.pairs_radiation_pressure_against_spec PROPERTIES PASS_REGULAR_EXPRESSION "20 rows within 5% of t_spec_mpre_ms")
 # The main job: all three experiments, the paper's finding in the summary, the MPRE column and plot.
 add_test(NAME cli.validate COMMAND sonodem validate -o ${CMAKE_CURRENT_BINARY_DIR}/cli_validate)
 set_tests_properties(cli.validate PROPERTIES PASS_REGULAR_EXPRESSION
