@@ -12,6 +12,20 @@ endif()
 option(SONODEM_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(SONODEM_BUILD_BENCH "Build the Google Benchmark programs" ON)
 
+# The Python package (python/): pybind11 from Debian, for Debian's /usr/bin/python3 (not whatever
+# python3 comes first on PATH). On by default when both are found.
+if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python3_EXECUTABLE /usr/bin/python3)
+endif()
+find_package(Python3 COMPONENTS Interpreter Development.Module)
+find_package(pybind11 CONFIG QUIET)
+if(pybind11_FOUND AND Python3_Development.Module_FOUND)
+  set(_sonodem_python_default ON)
+else()
+  set(_sonodem_python_default OFF)
+endif()
+option(SONODEM_BUILD_PYTHON "Build the sonodem Python package (pybind11)" ${_sonodem_python_default})
+
 find_package(OpenMP REQUIRED)
 find_package(fmt REQUIRED)
 find_package(CLI11 REQUIRED)
@@ -46,6 +60,7 @@ add_library(sonodem_core
   src/cases/pair_sweep.cpp
   src/cases/volume.cpp
   src/cases/volume_run.cpp
+  src/cases/validation.cpp
   src/io/progress.cpp
   src/cases/stats.cpp
 )
@@ -69,6 +84,11 @@ target_include_directories(sonodem PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(sonodem PRIVATE SONODEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 set_target_properties(sonodem PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 
+if(SONODEM_BUILD_PYTHON)
+  # The extension module links the static libraries: they must be position independent.
+  set_target_properties(sonodem_core sonodem_config PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  add_subdirectory(python)
+endif()
 if(SONODEM_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

@@ -6,8 +6,8 @@
 #include <fstream>
 
 #include "apps/commands.hpp"
-#include "cases/pair_sweep.hpp"
 #include "cases/stats.hpp"
+#include "cases/validation.hpp"
 #include "io/config.hpp"
 
 namespace sonodem::app {
@@ -29,11 +29,6 @@ std::vector<double> numeric_column(const CsvTable& t, const std::string& name) {
   }
   return out;
 }
-
-struct Series {
-  std::string label;
-  std::vector<PairResult> results;
-};
 
 // (ref - t)/ref when against experiment (Eq. 25); (t - ref)/ref against a model column.
 DeviationStats stats_against(const std::vector<double>& ref, const std::vector<double>& t, bool experiment,
@@ -65,17 +60,13 @@ void print_stats_line(const std::string& label, const DeviationStats& s, const s
 }  // namespace
 
 int cmd_validate(const fs::path& out_dir, const fs::path& case_file, const fs::path& table_file, bool plots) {
-  const CsvTable table = read_csv(table_file);
+  const ValidationRun run = run_validation(load_case(case_file), read_csv(table_file), table_file.string());
+  const CsvTable& table = run.table;
   const auto t_exp = numeric_column(table, "t_exp_ms");
   const auto t_paper = numeric_column(table, "t_dem_ms");
   const int spec_col = table.column("t_spec_ms");
-
-  std::vector<Series> series;
-  for (const char* convention : {"paper", "oseen"}) {
-    const CaseDef base = load_case(case_file, {std::string("wake.tangential=") + convention});
-    series.push_back({convention, run_pair_cases(pair_cases_from_table(base, table, table_file.string()))});
-  }
-  const auto t_ours = times_ms(series[0].results), t_oseen = times_ms(series[1].results);
+  const auto& series = run.results;  // [0] paper convention, [1] oseen
+  const auto t_ours = times_ms(series[0]), t_oseen = times_ms(series[1]);
 
   fmt::print("Two-particle agglomeration times, Table 1 of the paper ({} rows; base case {})\n", table.rows.size(),
              case_file.string());
@@ -86,7 +77,7 @@ int cmd_validate(const fs::path& out_dir, const fs::path& case_file, const fs::p
     const auto& row = table.rows[k];
     fmt::print("{:>4} {:>6} {:>6} {:>6} {:>8.2f} {:>9.2f} {:>12} {:>12}\n", k + 1, row[table.column("f_hz")],
                row[table.column("r_um")], row[table.column("theta_deg")], t_exp[k], t_paper[k],
-               shown(series[0].results[k]), shown(series[1].results[k]));
+               shown(series[0][k]), shown(series[1][k]));
   }
   fmt::print("(times in ms; -- = not agglomerated by run.t_end)\n\n");
 
@@ -94,28 +85,22 @@ int cmd_validate(const fs::path& out_dir, const fs::path& case_file, const fs::p
   fmt::print("  {:<24} {:>3}  {:>9}  {:>8}  {:>9}\n", "source", "n", "mean", "SD", "mean|e|");
   std::vector<std::size_t> none, miss_p, miss_o, miss_p2, miss_o2;
   print_stats_line("paper DEM (t_dem_ms)", stats_against(t_exp, t_paper, true, nullptr), none);
-  const auto sp = stats_against(t_exp, t_ours, true, &miss_p, &series[0].results);
+  const auto sp = stats_against(t_exp, t_ours, true, &miss_p, &series[0]);
   print_stats_line("sonodem, paper conv.", sp, miss_p);
-  const auto so = stats_against(t_exp, t_oseen, true, &miss_o, &series[1].results);
+  const auto so = stats_against(t_exp, t_oseen, true, &miss_o, &series[1]);
   print_stats_line("sonodem, oseen conv.", so, miss_o);
   fmt::print("\nAgainst the paper's DEM, (t - t_paper)/t_paper:\n");
-  print_stats_line("sonodem, paper conv.", stats_against(t_paper, t_ours, false, &miss_p2, &series[0].results), miss_p2);
-  print_stats_line("sonodem, oseen conv.", stats_against(t_paper, t_oseen, false, &miss_o2, &series[1].results), miss_o2);
+  print_stats_line("sonodem, paper conv.", stats_against(t_paper, t_ours, false, &miss_p2, &series[0]), miss_p2);
+  print_stats_line("sonodem, oseen conv.", stats_against(t_paper, t_oseen, false, &miss_o2, &series[1]), miss_o2);
   if (spec_col >= 0) {
     std::vector<std::size_t> m;
-    const auto ss = stats_against(numeric_column(table, "t_spec_ms"), t_ours, false, &m, &series[0].results);
+    const auto ss = stats_against(numeric_column(table, "t_spec_ms"), t_ours, false, &m, &series[0]);
     fmt::print("\nAgainst MODEL.md's own times, (t - t_spec)/t_spec:\n");
     print_stats_line("sonodem, paper conv.", ss, m);
   }
 
   // The table as CSV, then the plots.
-  CsvTable out = table;
-  out.header.push_back("t_sonodem_paper_ms");
-  out.header.push_back("t_sonodem_oseen_ms");
-  for (std::size_t k = 0; k < out.rows.size(); ++k) {
-    out.rows[k].push_back(series[0].results[k].agglomerated ? fmt::format("{:.4f}", t_ours[k]) : "");
-    out.rows[k].push_back(series[1].results[k].agglomerated ? fmt::format("{:.4f}", t_oseen[k]) : "");
-  }
+  const CsvTable out = validation_table(run);
   const fs::path csv = out_dir / "validation.csv";
   write_csv(csv, out);
   fmt::print("\ntable: {}\n", csv.string());

@@ -40,39 +40,61 @@ class SignalGuard {  // installs the handlers for the duration of a run
   void (*previous_term_)(int);
 };
 
-struct VolumeRun {
-  CaseDef def;
-  fs::path dir;
-  std::string case_text;  // resolved case.toml
-  Simulation sim;
-  std::int64_t total_steps;
-  std::unique_ptr<VolumeOutputs> outputs;
-  RunInfo info;
+}  // namespace
 
-  VolumeRun(const CaseDef& d, fs::path out)
-      : def(d), dir(std::move(out)), case_text(resolved_case_toml(d)), sim(make_volume_simulation(d)),
-        total_steps(static_cast<std::int64_t>(std::ceil(d.t_end() / sim.dt() - 1e-9))) {
-    const auto& r = sim.particles().radius;
-    outputs = std::make_unique<VolumeOutputs>(def, dir, sim.dt(), total_steps, sim.particles().size(),
-                                              *std::min_element(r.begin(), r.end()), *std::max_element(r.begin(), r.end()));
-    sim.add_observer(outputs.get());
-    const VolumeGeometry g = volume_geometry(def);
-    info.derived = {{"box_edge_m", g.edge_m},
-                    {"wake_cutoff_m", g.cutoff_m},
-                    {"verlet_skin_m", g.skin_m},
-                    {"dt_s", sim.dt()},
-                    {"total_steps", static_cast<double>(total_steps)},
-                    {"u0_m_s", sim.physics().field.params().u0_m_s},
-                    {"n0", static_cast<double>(sim.particles().size())}};
+VolumeRun::VolumeRun(const CaseDef& d, fs::path out)
+    : def_(d), dir_(std::move(out)), case_text_(resolved_case_toml(d)), sim_(make_volume_simulation(d)),
+      total_steps_(static_cast<std::int64_t>(std::ceil(d.t_end() / sim_.dt() - 1e-9))),
+      last_checkpoint_(std::chrono::steady_clock::now()) {
+  const auto& r = sim_.particles().radius;
+  outputs_ = std::make_unique<VolumeOutputs>(def_, dir_, sim_.dt(), total_steps_, sim_.particles().size(),
+                                             *std::min_element(r.begin(), r.end()), *std::max_element(r.begin(), r.end()));
+  sim_.add_observer(outputs_.get());
+  const VolumeGeometry g = volume_geometry(def_);
+  info_.derived = {{"box_edge_m", g.edge_m},
+                   {"wake_cutoff_m", g.cutoff_m},
+                   {"verlet_skin_m", g.skin_m},
+                   {"dt_s", sim_.dt()},
+                   {"total_steps", static_cast<double>(total_steps_)},
+                   {"u0_m_s", sim_.physics().field.params().u0_m_s},
+                   {"n0", static_cast<double>(sim_.particles().size())}};
+}
+
+std::unique_ptr<VolumeRun> VolumeRun::start(const CaseDef& def, const fs::path& dir) {
+  std::unique_ptr<VolumeRun> run(new VolumeRun(def, dir));
+  fs::create_directories(dir);
+  std::ofstream(dir / "case.toml") << run->case_text_;
+  fs::remove(dir / "checkpoint.bin");  // a fresh run: nothing of an earlier one is kept
+  fs::remove_all(dir / "snapshots");
+  run->outputs_->start(run->sim_);
+  return run;
+}
+
+std::unique_ptr<VolumeRun> VolumeRun::resume(const CaseDef& def, const fs::path& dir) {
+  std::unique_ptr<VolumeRun> run(new VolumeRun(def, dir));
+  read_checkpoint(dir / "checkpoint.bin", run->sim_, run->strategy(), *run->outputs_, fnv1a_hash(run->case_text_));
+  return run;
+}
+
+void VolumeRun::step() {
+  sim_.step();
+  const auto now = std::chrono::steady_clock::now();
+  if (std::chrono::duration<double>(now - last_checkpoint_).count() >= def_.run.checkpoint_every) {
+    checkpoint();
+    last_checkpoint_ = now;
   }
-  VerletCellStrategy& strategy() { return static_cast<VerletCellStrategy&>(sim.neighbour_strategy()); }
-  std::uint64_t case_hash() const { return fnv1a_hash(case_text); }
-  void checkpoint() { write_checkpoint(dir / "checkpoint.bin", sim, strategy(), *outputs, case_hash()); }
-  void write_info(const std::string& status) {
-    info.status = status;
-    write_run_json(dir / "run.json", def, info);
-  }
-};
+}
+
+void VolumeRun::checkpoint() {
+  write_checkpoint(dir_ / "checkpoint.bin", sim_, strategy(), *outputs_, fnv1a_hash(case_text_));
+}
+
+void VolumeRun::write_info(const std::string& status) {
+  info_.status = status;
+  write_run_json(dir_ / "run.json", def_, info_);
+}
+
+namespace {
 
 // Rates over this process's part of the run (a resumed run's counters include earlier parts).
 void print_timing(const Simulation& sim, double wall_s, std::int64_t steps_run, std::uint64_t pairs_run, std::size_t n) {
@@ -95,16 +117,15 @@ void print_timing(const Simulation& sim, double wall_s, std::int64_t steps_run, 
 
 int drive(VolumeRun& run, const VolumeRunOptions& opt) {
   SignalGuard guard;
-  Simulation& sim = run.sim;
-  const std::size_t n0 = static_cast<std::size_t>(run.def.volume.count);
-  Progress progress(opt.quiet, run.def.t_end(), run.total_steps);
+  const Simulation& sim = run.sim();
+  const std::size_t n0 = static_cast<std::size_t>(run.def().volume.count);
+  Progress progress(opt.quiet, run.def().t_end(), run.total_steps());
   const auto start = std::chrono::steady_clock::now();
-  auto last_checkpoint = start;
   const std::int64_t first_step = sim.counters().steps;
   const std::uint64_t first_pairs = sim.counters().pair_evaluations;
   run.write_info("running");
-  while (sim.counters().steps < run.total_steps) {
-    sim.step();
+  while (!run.complete()) {
+    run.step();
     const std::int64_t step = sim.counters().steps;
     progress.update(step, sim.time(), sim.particles().size(), n0);
     if (step == opt.interrupt_at_step) g_signal = SIGINT;
@@ -114,13 +135,8 @@ int drive(VolumeRun& run, const VolumeRunOptions& opt) {
       run.checkpoint();
       run.write_info("interrupted");
       fmt::print(stderr, "sonodem: {} at t = {:.6g} s (step {}): checkpoint written; continue with `sonodem resume {}`\n",
-                 sig == SIGINT ? "interrupted" : "terminated", sim.time(), step, run.dir.string());
+                 sig == SIGINT ? "interrupted" : "terminated", sim.time(), step, run.dir().string());
       return 128 + sig;
-    }
-    const auto now = std::chrono::steady_clock::now();
-    if (std::chrono::duration<double>(now - last_checkpoint).count() >= run.def.run.checkpoint_every) {
-      run.checkpoint();
-      last_checkpoint = now;
     }
   }
   progress.finish();
@@ -132,32 +148,27 @@ int drive(VolumeRun& run, const VolumeRunOptions& opt) {
                  sim.particles().size());
   fmt::print("t = {:g} s: N/N0 = {:.4f} ({} of {} particles, {} merges); outputs in {}\n", sim.time(),
              static_cast<double>(sim.particles().size()) / static_cast<double>(n0), sim.particles().size(), n0,
-             sim.counters().merges, run.dir.string());
+             sim.counters().merges, run.dir().string());
   return 0;
 }
 
 }  // namespace
 
 int run_volume(const CaseDef& def, const VolumeRunOptions& opt) {
-  VolumeRun run(def, opt.dir);
-  fs::create_directories(opt.dir);
-  std::ofstream(opt.dir / "case.toml") << run.case_text;
-  fs::remove(opt.dir / "checkpoint.bin");  // a fresh run: nothing of an earlier one is kept
-  fs::remove_all(opt.dir / "snapshots");
-  run.outputs->start(run.sim);
-  return drive(run, opt);
+  const auto run = VolumeRun::start(def, opt.dir);
+  return drive(*run, opt);
 }
 
 int resume_volume(const CaseDef& def, const VolumeRunOptions& opt) {
-  VolumeRun run(def, opt.dir);
-  read_checkpoint(opt.dir / "checkpoint.bin", run.sim, run.strategy(), *run.outputs, run.case_hash());
-  if (run.sim.counters().steps >= run.total_steps) {
-    fmt::print("the run in {} is already complete (t = {:g} s)\n", opt.dir.string(), run.sim.time());
+  const auto run = VolumeRun::resume(def, opt.dir);
+  if (run->complete()) {
+    fmt::print("the run in {} is already complete (t = {:g} s)\n", opt.dir.string(), run->sim().time());
     return 0;
   }
   if (!opt.quiet)
-    fmt::print(stderr, "resuming {} at t = {:.6g} s (step {})\n", opt.dir.string(), run.sim.time(), run.sim.counters().steps);
-  return drive(run, opt);
+    fmt::print(stderr, "resuming {} at t = {:.6g} s (step {})\n", opt.dir.string(), run->sim().time(),
+               run->sim().counters().steps);
+  return drive(*run, opt);
 }
 
 }  // namespace sonodem

@@ -128,9 +128,13 @@ void VolumeOutputs::write_pvd() const {
   out << "</Collection>\n</VTKFile>\n";
 }
 
-void VolumeOutputs::save(std::ostream& out) {
+void VolumeOutputs::flush() {
   series_.flush();
   distribution_.flush();
+}
+
+void VolumeOutputs::save(std::ostream& out) {
+  flush();
   write_value(out, static_cast<std::uint64_t>(fs::file_size(dir_ / "timeseries.csv")));
   write_value(out, static_cast<std::uint64_t>(fs::file_size(dir_ / "size_distribution.csv")));
   write_vector(out, snapshot_times_);

@@ -25,6 +25,7 @@ class VolumeOutputs final : public Observer {
   void start(const Simulation& sim);  // a fresh run: truncates the files, writes the t = 0 rows
   void on_step(const Simulation& sim) override;
 
+  void flush();                                             // the files up to date on disk
   void save(std::ostream& out);                             // flushes, records file sizes
   void load(std::istream& in);                              // truncates files to the recorded sizes
   const std::vector<double>& bin_edges() const { return edges_; }
