@@ -1,5 +1,6 @@
-# The two entry points of the README: `make run` (main job) and `make test` (whole suite).
-.PHONY: deps build run test bench validate-long clean
+# The two entry points of the README: `make run` (main job) and `make test` (whole suite);
+# `make python` installs the sonodem Python package for Debian's /usr/bin/python3.
+.PHONY: deps build run test bench python python-uninstall validate-long clean
 
 deps:
 	@./scripts/install-deps.sh
@@ -13,6 +14,17 @@ run: build
 
 test: build
 	ctest --preset release
+
+# Builds the module and installs the package into /usr/bin/python3's site directory
+# (/usr/local/lib/python3.X/dist-packages on Debian): no environment variable needed to import it.
+python: deps
+	cmake --preset release -DSONODEM_BUILD_PYTHON=ON
+	cmake --build --preset release -j 2 --target _sonodem
+	cmake --install build --component python
+	cd / && /usr/bin/python3 -c "import sonodem; print('installed sonodem', sonodem.__version__, 'in', sonodem.__path__[0])"
+
+python-uninstall:
+	rm -rf "$$(/usr/bin/python3 -c "import sysconfig; print(sysconfig.get_path('platlib'))")/sonodem"
 
 bench: build
 	./build/bench/sonodem_bench

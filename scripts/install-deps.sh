@@ -2,7 +2,8 @@
 # Installs the Debian packages sonodem needs, only those that are missing (run as root or via sudo).
 set -euo pipefail
 pkgs=(g++ cmake ninja-build make libtomlplusplus-dev libcli11-dev libfmt-dev nlohmann-json3-dev
-      libgtest-dev libbenchmark-dev python3-numpy python3-matplotlib python3-vtk9)
+      libgtest-dev libbenchmark-dev python3-numpy python3-matplotlib python3-vtk9
+      python3-dev pybind11-dev python3-pybind11 python3-pandas python3-pytest python3-tqdm)
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

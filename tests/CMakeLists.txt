@@ -65,6 +65,18 @@ set_tests_properties(cli.run_json PROPERTIES FIXTURES_REQUIRED vtk_run PASS_REGU
 add_test(NAME cli.volume_output_formats COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/check_outputs.py ${CMAKE_CURRENT_BINARY_DIR}/vtk_run)
 set_tests_properties(cli.volume_output_formats PROPERTIES FIXTURES_REQUIRED vtk_run PASS_REGULAR_EXPRESSION "outputs ok")
 
+# The Python package, imported from the build tree (python/sonodem there), one ctest entry per file
+# so that ctest runs them side by side; they compare with the program itself (SONODEM_CLI).
+if(SONODEM_BUILD_PYTHON)
+  foreach(area case pairs volume validate examples)
+    add_test(NAME python.${area}
+      COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python/test_${area}.py)
+    set_tests_properties(python.${area} PROPERTIES TIMEOUT 600 PASS_REGULAR_EXPRESSION " passed"
+      FAIL_REGULAR_EXPRESSION "[0-9]+ (failed|error)"
+      ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;SONODEM_CLI=$<TARGET_FILE:sonodem>;MPLBACKEND=Agg")
+  endforeach()
+endif()
+
 # One OpenMP thread for every test registered above (see ONE_THREAD).
 get_property(all_tests DIRECTORY PROPERTY TESTS)
 foreach(t ${all_tests})

@@ -3,7 +3,6 @@
 from typing import NamedTuple, Optional
 
 import numpy as np
-import pandas as pd
 
 from . import _sonodem
 from ._tables import numeric, to_text
@@ -19,6 +18,7 @@ class Trajectory(NamedTuple):
 
     def to_frame(self):
         """The trajectory as a DataFrame with trajectory.csv's columns."""
+        import pandas as pd
         return pd.DataFrame({"t_s": self.t_s, "x1_m": self.x1_m[:, 0], "y1_m": self.x1_m[:, 1],
                              "z1_m": self.x1_m[:, 2], "x2_m": self.x2_m[:, 0], "y2_m": self.x2_m[:, 1],
                              "z2_m": self.x2_m[:, 2], "separation_m": self.separation_m,
@@ -54,6 +54,7 @@ def pairs(case, table):
     columns are copied. Returns the table with t_agg_ms (NaN when not agglomerated, rounded to
     4 decimals as in the CLI's CSV) and agglomerated (bool) added.
     """
+    import pandas as pd
     frame, header, rows = to_text(table)
     out_header, out_rows = _sonodem.pairs(case, header, rows, "table")
     out = frame.reset_index(drop=True).copy()

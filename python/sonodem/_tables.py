@@ -2,8 +2,6 @@
 import math
 import numbers
 
-import pandas as pd
-
 
 def cell_text(value):
     """A cell as the CSV text that parses back to the same value (floats round-trip exactly)."""
@@ -20,6 +18,7 @@ def cell_text(value):
 
 def to_text(table):
     """(header, rows) of text from a DataFrame or a dict of equal-length columns."""
+    import pandas as pd  # imported when first needed: `import sonodem` stays quick
     frame = table if isinstance(table, pd.DataFrame) else pd.DataFrame(table)
     header = [str(c) for c in frame.columns]
     rows = [[cell_text(v) for v in row] for row in frame.itertuples(index=False, name=None)]
@@ -28,4 +27,5 @@ def to_text(table):
 
 def numeric(texts):
     """A column of %.4f texts ("" = missing) as floats with NaN."""
+    import pandas as pd
     return pd.Series([float(t) if t else math.nan for t in texts], dtype="float64")

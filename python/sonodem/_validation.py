@@ -2,8 +2,6 @@
 import os
 from pathlib import Path
 
-import pandas as pd
-
 from . import _sonodem
 from ._tables import numeric, to_text
 
@@ -12,6 +10,7 @@ DATA = Path(__file__).resolve().parent / "data"
 
 def keys():
     """Every case key with its type, unit, default, accepted values and meaning, as a DataFrame."""
+    import pandas as pd
     return pd.DataFrame(_sonodem.schema())
 
 
@@ -27,6 +26,7 @@ def validate(case=None, table=None):
         case = DATA / "pairs.toml"
     if isinstance(case, (str, os.PathLike)):
         case = _sonodem.Case.load(str(case))
+    import pandas as pd
     source = "table"
     if table is None:
         table = DATA / "table1.csv"

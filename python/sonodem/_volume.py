@@ -9,7 +9,6 @@ from pathlib import Path
 from typing import NamedTuple
 
 import numpy as np
-import pandas as pd
 
 from . import _sonodem
 
@@ -163,12 +162,14 @@ class Volume:
     @property
     def timeseries(self):
         """timeseries.csv as a DataFrame: t, n, n_over_n0, total_volume, mean_radius, max_radius, merges."""
+        import pandas as pd
         self._run.flush()
         return pd.read_csv(Path(self._run.dir) / "timeseries.csv")
 
     @property
     def size_distribution(self):
         """size_distribution.csv as a DataFrame: t, bin, r_lo_m, r_hi_m, count."""
+        import pandas as pd
         self._run.flush()
         return pd.read_csv(Path(self._run.dir) / "size_distribution.csv")
 
