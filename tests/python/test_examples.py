@@ -3,7 +3,6 @@ import subprocess
 import sys
 
 import pandas as pd
-import pytest
 
 from conftest import ROOT
 
@@ -42,7 +41,6 @@ def test_volume_live(tmp_path, cli):
     assert "already complete" in cli("resume", tmp_path / "volume_live").stdout
 
 
-@pytest.mark.parametrize("script", ["frequency_sweep.py", "size_ratio_sweep.py", "volume_live.py"])
-def test_every_example_is_tested(script):
+def test_every_example_is_tested():
     assert sorted(p.name for p in EXAMPLES.glob("*.py")) == ["frequency_sweep.py", "size_ratio_sweep.py",
                                                              "volume_live.py"]
