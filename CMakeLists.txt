@@ -85,8 +85,11 @@ target_compile_definitions(sonodem PRIVATE SONODEM_SOURCE_DIR="${PROJECT_SOURCE_
 set_target_properties(sonodem PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 
 if(SONODEM_BUILD_PYTHON)
-  # The extension module links the static libraries: they must be position independent.
+  # The extension module links the static libraries: they must be position independent. Without
+  # semantic interposition GCC still inlines and clones across functions as in the non-PIC build.
   set_target_properties(sonodem_core sonodem_config PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  target_compile_options(sonodem_core PRIVATE -fno-semantic-interposition)
+  target_compile_options(sonodem_config PRIVATE -fno-semantic-interposition)
   add_subdirectory(python)
 endif()
 if(SONODEM_BUILD_TESTS)
