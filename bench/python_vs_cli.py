@@ -6,8 +6,9 @@
    numpy and pandas. The time of the sonodem.pairs call itself is printed too.
 2. A volume run (fly ash, 145 dB, 333 particles, 10 ms = 3500 steps, one OpenMP thread) through
    `sonodem run` against sonodem.Volume(...).run(): the loop time per step (the CLI's
-   "Loop time" line, time.perf_counter around run() in Python) and the whole processes
-   (target: within 2 %).
+   "Loop time" line, time.perf_counter around run() in Python), the CPU time (the whole CLI
+   process against time.process_time around run(): less sensitive to a loaded machine) and the
+   whole processes (target: within 2 %).
 Runs alternate between the two paths; medians of --repeat runs are reported.
 
     /usr/bin/python3 bench/python_vs_cli.py [--build build] [--repeat 5]
@@ -15,6 +16,7 @@ Runs alternate between the two paths; medians of --repeat runs are reported.
 import argparse
 import os
 import re
+import resource
 import statistics
 import subprocess
 import sys
@@ -38,16 +40,21 @@ out.to_csv(sys.argv[3], index=False)
 PY_VOLUME = """
 import sys, time, sonodem
 sim = sonodem.Volume(sonodem.Case.load(sys.argv[1], sys.argv[3:]), sys.argv[2])
-t = time.perf_counter()
+t, c = time.perf_counter(), time.process_time()
 sim.run(progress=False)
-print("loop", time.perf_counter() - t, sim.steps)
+print("loop", time.perf_counter() - t, sim.steps, "cpu", time.process_time() - c)
 """
 
 
 def timed(cmd, env):
+    """(wall time, CPU time = user + system, output) of one process."""
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
     start = time.perf_counter()
     res = subprocess.run(cmd, capture_output=True, text=True, env=env, check=True)
-    return time.perf_counter() - start, res.stdout + res.stderr
+    wall = time.perf_counter() - start
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
+    return wall, cpu, res.stdout + res.stderr
 
 
 def median(xs):
@@ -57,9 +64,9 @@ def median(xs):
 def bench_pairs(cli, env, table, repeat, work):
     cli_t, py_t, call_t = [], [], []
     for _ in range(repeat):
-        t, _ = timed([cli, "pairs", "--config", PAIRS, "--table", table, "--output", work / "cli.csv"], env)
+        t, _, _ = timed([cli, "pairs", "--config", PAIRS, "--table", table, "--output", work / "cli.csv"], env)
         cli_t.append(t)
-        t, out = timed([sys.executable, "-c", PY_PAIRS, PAIRS, table, work / "py.csv"], env)
+        t, _, out = timed([sys.executable, "-c", PY_PAIRS, PAIRS, table, work / "py.csv"], env)
         py_t.append(t)
         call_t.append(float(re.search(r"call (\S+)", out).group(1)))
     import pandas as pd  # only here: the timed python3 processes import it themselves
@@ -71,19 +78,21 @@ def bench_pairs(cli, env, table, repeat, work):
 
 def bench_volume(cli, env, repeat, work):
     sets = [a for kv in VOLUME_SETS for a in ("--set", kv)]
-    cli_loop, py_loop, cli_proc, py_proc = [], [], [], []
+    cli_loop, py_loop, cli_proc, py_proc, cli_cpu, py_cpu = [], [], [], [], [], []
     for _ in range(repeat):
-        t, out = timed([cli, "run", FLYASH, "-o", work / "cli_volume", *sets], env)
+        t, cpu, out = timed([cli, "run", FLYASH, "-o", work / "cli_volume", *sets], env)
         m = re.search(r"Loop time (\S+) s for (\d+) steps", out)
         cli_loop.append(float(m.group(1)) / int(m.group(2)))
         cli_proc.append(t)
-        t, out = timed([sys.executable, "-c", PY_VOLUME, FLYASH, work / "py_volume", *VOLUME_SETS], env)
+        cli_cpu.append(cpu)
+        t, _, out = timed([sys.executable, "-c", PY_VOLUME, FLYASH, work / "py_volume", *VOLUME_SETS], env)
         m = re.search(r"loop (\S+) (\d+)", out)
         py_loop.append(float(m.group(1)) / int(m.group(2)))
         py_proc.append(t)
+        py_cpu.append(float(re.search(r"cpu (\S+)", out).group(1)))
     same = all((work / "cli_volume" / f).read_bytes() == (work / "py_volume" / f).read_bytes()
                for f in ("timeseries.csv", "checkpoint.bin"))
-    return median(cli_loop), median(py_loop), median(cli_proc), median(py_proc), same
+    return median(cli_loop), median(py_loop), median(cli_proc), median(py_proc), median(cli_cpu), median(py_cpu), same
 
 
 def main():
@@ -107,10 +116,12 @@ def main():
               f"{call:.3f} s, {call / c:.2f}x the CLI process); output identical: {same}")
 
     venv = dict(env, OMP_NUM_THREADS="1")
-    cl, pl, cp, pp, same = bench_volume(cli, venv, args.repeat, work)
+    cl, pl, cp, pp, cc, pc, same = bench_volume(cli, venv, args.repeat, work)
     print(f"volume step (333 particles, 3500 steps, 1 thread): CLI {cl * 1e6:.1f} us, Python {pl * 1e6:.1f} us "
           f"({100 * (pl / cl - 1):+.1f} %); whole processes CLI {cp:.2f} s, python3 {pp:.2f} s "
-          f"({100 * (pp / cp - 1):+.1f} %); timeseries.csv and checkpoint.bin identical: {same}")
+          f"({100 * (pp / cp - 1):+.1f} %); CPU time of the CLI process {cc:.2f} s, of the Python run() call {pc:.2f} s "
+          f"({100 * (pc / cc - 1):+.1f} %); "
+          f"timeseries.csv and checkpoint.bin identical: {same}")
 
 
 if __name__ == "__main__":
