@@ -101,12 +101,15 @@ def test_callback_every_and_stop(tmp_path):
 
 def test_ctrl_c_keeps_the_state_and_resumes(reference, tmp_path):
     sim = sonodem.Volume(short_case(), tmp_path / "run")
-    timer = threading.Timer(0.3, lambda: os.kill(os.getpid(), signal.SIGINT))
-    timer.start()
+    sent = []
+
+    def at_first_callback(s):  # SIGINT 50 ms later, while the steps run in C++ without the GIL
+        if not sent:
+            sent.append(s.steps)
+            threading.Timer(0.05, lambda: os.kill(os.getpid(), signal.SIGINT)).start()
     with pytest.raises(KeyboardInterrupt):
-        sim.run(progress=False)
-    timer.join()
-    assert 0 < sim.steps < sim.total_steps
+        sim.run(callback=at_first_callback, every=0.0005, progress=False)
+    assert sent[0] < sim.steps < sim.total_steps
     assert json.loads((tmp_path / "run/run.json").read_text())["status"] == "interrupted"
     assert sonodem.Volume.resume(tmp_path / "run").steps == sim.steps  # the checkpoint of Ctrl-C
     sim.run(progress=False)
