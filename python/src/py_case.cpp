@@ -100,7 +100,10 @@ Bad keys or values raise sonodem.ConfigError (a ValueError) with the command lin
            }),
            pyb::arg("values") = pyb::none())
       .def_static(
-          "load", [](const std::string& path, const std::vector<std::string>& overrides) { return load_case(path, overrides); },
+          "load",
+          [](const std::filesystem::path& path, const std::vector<std::string>& overrides) {
+            return load_case(path, overrides);
+          },
           pyb::arg("path"), pyb::arg("overrides") = std::vector<std::string>{},
           "Reads a case file (TOML) with `--set`-style overrides \"key=value\", then validates.")
       .def(

@@ -14,7 +14,8 @@ def test_version_is_the_programs(cli):
 
 
 def test_load_matches_the_file():
-    case = sonodem.Case.load(str(PAIRS_TOML))
+    case = sonodem.Case.load(PAIRS_TOML)  # a str or a pathlib.Path
+    assert case == sonodem.Case.load(str(PAIRS_TOML))
     assert case.type == "pair"
     assert case["acoustic.frequency"] == 700.0
     assert case["acoustic.u0"] == 0.44
