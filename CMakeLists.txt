@@ -17,6 +17,7 @@ find_package(fmt REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(tomlplusplus REQUIRED)
 find_package(nlohmann_json REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 
 option(SONODEM_NATIVE "Compile for this machine's vector units (-march=native)" ON)
 add_compile_options(-Wall -Wextra -Wpedantic -fno-math-errno)
@@ -48,13 +49,19 @@ add_library(sonodem_core
   src/cases/volume_run.cpp
   src/io/progress.cpp
   src/cases/stats.cpp
+  src/streaming/legendre.cpp
+  src/streaming/sphere_flow.cpp
+  src/streaming/unsteady_stokes.cpp
+  src/streaming/mean_field.cpp
+  src/streaming/periodic_streaming.cpp
 )
 target_include_directories(sonodem_core PUBLIC src)
 # The wake kernel needs glibc's vector exp (libmvec), which GCC only calls under -ffast-math.
 # The file avoids infinities and NaNs on purpose; reductions run in a fixed order per particle.
 set_source_files_properties(src/physics/wake.cpp PROPERTIES COMPILE_OPTIONS "-ffast-math")
-target_link_libraries(sonodem_core PUBLIC fmt::fmt OpenMP::OpenMP_CXX PRIVATE nlohmann_json::nlohmann_json)
-target_compile_definitions(sonodem_core PUBLIC SONODEM_VERSION="${PROJECT_VERSION}")
+target_link_libraries(sonodem_core PUBLIC fmt::fmt OpenMP::OpenMP_CXX Eigen3::Eigen PRIVATE nlohmann_json::nlohmann_json)
+target_compile_definitions(sonodem_core PUBLIC SONODEM_VERSION="${PROJECT_VERSION}"
+  EIGEN_DONT_PARALLELIZE)  # the streaming solver's small products: threads only cost
 
 add_library(sonodem_config src/io/config.cpp)
 target_link_libraries(sonodem_config PUBLIC sonodem_core PRIVATE tomlplusplus::tomlplusplus)

@@ -1,5 +1,5 @@
 # The two entry points of the README: `make run` (main job) and `make test` (whole suite).
-.PHONY: deps build run test bench validate-long clean
+.PHONY: deps build run test bench validate-long validate-streaming clean
 
 deps:
 	@./scripts/install-deps.sh
@@ -13,6 +13,9 @@ run: build
 
 test: build
 	ctest --preset release
+
+validate-streaming: build
+	./build/tests/sonodem_streaming_validation
 
 bench: build
 	./build/bench/sonodem_bench

@@ -2,7 +2,7 @@
 # Installs the Debian packages sonodem needs, only those that are missing (run as root or via sudo).
 set -euo pipefail
 pkgs=(g++ cmake ninja-build make libtomlplusplus-dev libcli11-dev libfmt-dev nlohmann-json3-dev
-      libgtest-dev libbenchmark-dev python3-numpy python3-matplotlib python3-vtk9)
+      libgtest-dev libbenchmark-dev libeigen3-dev python3-numpy python3-matplotlib python3-vtk9)
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -11,6 +11,7 @@ add_executable(sonodem_unit
   unit/test_config.cpp
   unit/test_stats.cpp
   unit/test_volume.cpp
+  unit/test_streaming.cpp
 )
 target_link_libraries(sonodem_unit PRIVATE sonodem_config sonodem_core GTest::gtest_main)
 target_include_directories(sonodem_unit PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
@@ -27,6 +28,12 @@ add_executable(sonodem_validation
 target_link_libraries(sonodem_validation PRIVATE sonodem_config sonodem_core GTest::gtest_main)
 target_compile_definitions(sonodem_validation PRIVATE SONODEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(sonodem_validation DISCOVERY_TIMEOUT 60 PROPERTIES ${ONE_THREAD})
+
+# The streaming solver at full resolution (about a minute): `make validate-streaming`, not in ctest.
+add_executable(sonodem_streaming_validation validation/test_streaming_full.cpp)
+target_link_libraries(sonodem_streaming_validation PRIVATE sonodem_core GTest::gtest_main)
+target_include_directories(sonodem_streaming_validation PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(sonodem_streaming_validation PRIVATE SONODEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # The program itself: bad input exits non-zero with a message that names the key.
 set(EX ${PROJECT_SOURCE_DIR}/examples/gonzalez2003/pairs.toml)
