@@ -31,6 +31,7 @@ add_library(sonodem_core
   src/physics/acoustic_field.cpp
   src/physics/radiation_pressure.cpp
   src/physics/wake.cpp
+  src/physics/streaming_wake.cpp
   src/core/particles.cpp
   src/core/neighbours.cpp
   src/core/verlet_list.cpp
@@ -54,14 +55,17 @@ add_library(sonodem_core
   src/streaming/unsteady_stokes.cpp
   src/streaming/mean_field.cpp
   src/streaming/periodic_streaming.cpp
+  src/streaming/streaming_table.cpp
 )
 target_include_directories(sonodem_core PUBLIC src)
 # The wake kernel needs glibc's vector exp (libmvec), which GCC only calls under -ffast-math.
 # The file avoids infinities and NaNs on purpose; reductions run in a fixed order per particle.
 set_source_files_properties(src/physics/wake.cpp PROPERTIES COMPILE_OPTIONS "-ffast-math")
 target_link_libraries(sonodem_core PUBLIC fmt::fmt OpenMP::OpenMP_CXX Eigen3::Eigen PRIVATE nlohmann_json::nlohmann_json)
-target_compile_definitions(sonodem_core PUBLIC SONODEM_VERSION="${PROJECT_VERSION}"
-  EIGEN_DONT_PARALLELIZE)  # the streaming solver's small products: threads only cost
+# Eigen serves the streaming solver's small products, where threads only cost; the streaming
+# wake loads its table from data/ in the source tree.
+target_compile_definitions(sonodem_core PUBLIC SONODEM_VERSION="${PROJECT_VERSION}" EIGEN_DONT_PARALLELIZE
+  PRIVATE SONODEM_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 
 add_library(sonodem_config src/io/config.cpp)
 target_link_libraries(sonodem_config PUBLIC sonodem_core PRIVATE tomlplusplus::tomlplusplus)
@@ -70,6 +74,7 @@ add_executable(sonodem
   apps/main.cpp
   apps/commands.cpp
   apps/validate.cpp
+  apps/streaming.cpp
 )
 target_link_libraries(sonodem PRIVATE sonodem_config sonodem_core CLI11::CLI11)
 target_include_directories(sonodem PRIVATE ${PROJECT_SOURCE_DIR})

@@ -21,6 +21,7 @@ int cmd_validate(const std::filesystem::path& out_dir, const std::filesystem::pa
 int cmd_keys();
 int cmd_resume(const std::filesystem::path& dir, const CommonOptions& opt);
 int cmd_plot(const std::filesystem::path& dir);
+int cmd_streaming_table(const std::filesystem::path& output);
 
 // Where the repository's examples/ and scripts/ are (next to the binary's source tree).
 std::filesystem::path source_dir();

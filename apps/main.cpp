@@ -55,6 +55,10 @@ int main(int argc, char** argv) {
   validate->add_option("--table", val_table, "Rows (default examples/gonzalez2003/table1.csv)");
   validate->add_flag("--no-plots", no_plots, "Skip the PNG plots");
 
+  fs::path st_out;
+  auto* stable = app.add_subcommand("streaming-table", "Build the table of the streaming wake (docs/streaming.md)");
+  stable->add_option("-o,--output", st_out, "Table file (default data/streaming_table.csv in the source tree)");
+
   auto* keys = app.add_subcommand("keys", "List every case key with its type, unit, default and accepted values");
 
   try {
@@ -74,6 +78,7 @@ int main(int argc, char** argv) {
       return cmd_validate(val_dir, val_case, val_table, !no_plots);
     }
     if (*keys) return cmd_keys();
+    if (*stable) return cmd_streaming_table(st_out.empty() ? source_dir() / "data/streaming_table.csv" : st_out);
     if (*resume) return cmd_resume(resume_dir, common);
     if (*plot) return cmd_plot(plot_dir);
   } catch (const sonodem::ConfigError& e) {

@@ -2,6 +2,7 @@
 
 #include "physics/body_forces.hpp"
 #include "physics/radiation_pressure.hpp"
+#include "physics/streaming_wake.hpp"
 
 namespace sonodem {
 
@@ -24,7 +25,10 @@ EffectList make_effects(const CaseDef& def, const Gas& gas, double wake_cutoff_m
   EffectList effects;
   if (def.body.gravity || def.body.buoyancy)
     effects.push_back(std::make_unique<BodyForces>(BodyForceParams{def.body.gravity, def.body.buoyancy, def.body.g}, gas));
-  if (def.wake.enabled)
+  if (def.wake.enabled && def.wake.model == "streaming")
+    effects.push_back(std::make_unique<StreamingWake>(
+        StreamingWakeParams{wake_cutoff_m, def.wake.first_order, default_streaming_table()}));
+  else if (def.wake.enabled)
     effects.push_back(std::make_unique<Wake>(WakeParams{tangential_convention(def), wake_cutoff_m}));
   if (def.radiation_pressure.enabled) effects.push_back(std::make_unique<RadiationPressure>(wake_cutoff_m));
   return effects;

@@ -43,6 +43,8 @@ struct EntrainmentDef {
 
 struct WakeDef {
   bool enabled = true;
+  std::string model = "quasi_steady";  // "quasi_steady" (MODEL.md 5.1) | "streaming" (5.2)
+  bool first_order = true;             // streaming model: include the oscillating part u1
   std::string tangential = "paper";  // "paper" (sigma = -1) | "oseen" (sigma = +1)
   double cutoff = 0.0;               // r_c [m]; 0 = no cutoff
   double cutoff_factor = 0.0;        // a: r_c = a R_pm for volume cases; 0 = use wake.cutoff

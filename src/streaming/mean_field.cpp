@@ -14,6 +14,18 @@ MeanField::MeanField(Eigen::MatrixXd f, double xi_max) : f_(std::move(f)), xi_ma
   fxi_ = xi_derivative(f_, h_);
 }
 
+void MeanField::mode_values(double r, int n, double& f, double& f_xi) const {
+  f = f_xi = 0.0;
+  const double xi = std::log(std::max(r, 1.0));
+  if (xi > xi_max_) return;
+  const Eigen::Index J = f_.rows() - 1;
+  const Eigen::Index j = std::clamp<Eigen::Index>(static_cast<Eigen::Index>(std::floor(xi / h_)), 0, J - 1);
+  const double s = xi / h_ - static_cast<double>(j), s2 = s * s, s3 = s2 * s;
+  const double f0 = f_(j, n - 1), f1 = f_(j + 1, n - 1), g0 = fxi_(j, n - 1), g1 = fxi_(j + 1, n - 1);
+  f = (2 * s3 - 3 * s2 + 1) * f0 + (s3 - 2 * s2 + s) * h_ * g0 + (-2 * s3 + 3 * s2) * f1 + (s3 - s2) * h_ * g1;
+  f_xi = (6 * s2 - 6 * s) / h_ * f0 + (3 * s2 - 4 * s + 1) * g0 + (-6 * s2 + 6 * s) / h_ * f1 + (3 * s2 - 2 * s) * g1;
+}
+
 PolarVelocity MeanField::at(double r, double mu) const {
   const double xi = std::log(std::max(r, 1.0));
   if (xi > xi_max_) return {};

@@ -23,6 +23,8 @@ class MeanField {
 
   // Velocity at r (in radii, 1 <= r <= exp(xi_max)) and mu = cos(theta).
   PolarVelocity at(double r, double mu) const;
+  // f_n and df_n/dxi at r (Hermite interpolant), n = 1 .. modes().
+  void mode_values(double r, int n, double& f, double& f_xi) const;
   int modes() const { return static_cast<int>(f_.cols()); }
   double xi_max() const { return xi_max_; }
   const Eigen::MatrixXd& modes_matrix() const { return f_; }

@@ -17,6 +17,7 @@ UnsteadyStokes::cd UnsteadyStokes::h_r(double r) const {
   return -k_ * std::exp(-kr) * (1.0 + 1.0 / kr + 1.0 / (kr * kr));
 }
 UnsteadyStokes::cd UnsteadyStokes::disturbance(double r) const { return a_ / r + b_ * h(r); }
+UnsteadyStokes::cd UnsteadyStokes::disturbance_r(double r) const { return -a_ / (r * r) + b_ * h_r(r); }
 UnsteadyStokes::cd UnsteadyStokes::f(double r) const { return 0.5 * u0_ * r * r + disturbance(r); }
 UnsteadyStokes::cd UnsteadyStokes::f_r(double r) const { return u0_ * r - a_ / (r * r) + b_ * h_r(r); }
 UnsteadyStokes::cd UnsteadyStokes::zeta(double r) const { return b_ * k_ * k_ * h(r); }

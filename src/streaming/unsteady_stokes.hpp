@@ -16,11 +16,13 @@ namespace sonodem::streaming {
 class UnsteadyStokes {
  public:
   using cd = std::complex<double>;
+  UnsteadyStokes() : UnsteadyStokes(1.0, {1.0, 0.0}) {}
   UnsteadyStokes(double m2, cd u0);
 
   cd f(double r) const;            // complex amplitude of the total f(r)
   cd f_r(double r) const;          // df/dr
   cd disturbance(double r) const;  // f - U0 r^2 / 2
+  cd disturbance_r(double r) const;  // its derivative
   cd zeta(double r) const;         // zeta_1(r)
   cd zeta_r(double r) const;
   cd force_over_6pi_eta_r() const; // from the wall vorticity
