@@ -73,12 +73,17 @@ class StreamingReference {
   }
   // For each r of the table: max over theta and both components of |u - u_ref| over max |u_r,ref|.
   std::map<double, double> errors_at_each_r(const streaming::MeanField& m) const {
+    return errors_at_each_r([&m](double r, double mu) { return m.at(r, mu); });
+  }
+  // field(r [R], mu) -> u_s [omega R].
+  template <class Field>
+  std::map<double, double> errors_at_each_r(const Field& field) const {
     std::map<double, std::pair<double, double>> acc;
     const double unit_mm_s = omega_ * kRadius * 1e3;
     for (const auto& row : table_.rows) {
       const double r_um = std::stod(row[col("r_um")]);
       const double th = std::stod(row[col("theta_deg")]) * std::numbers::pi / 180.0;
-      const streaming::PolarVelocity u = m.at(r_um * 1e-6 / kRadius, std::cos(th));
+      const streaming::PolarVelocity u = field(r_um * 1e-6 / kRadius, std::cos(th));
       auto& a = acc[r_um];
       a.first = std::max({a.first, std::abs(u.u_r * unit_mm_s - std::stod(row[col("u_r_mm_s")])),
                           std::abs(u.u_theta * unit_mm_s - std::stod(row[col("u_theta_mm_s")]))});
