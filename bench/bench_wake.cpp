@@ -5,6 +5,7 @@
 #include <random>
 
 #include "core/simulation.hpp"
+#include "physics/streaming_wake.hpp"
 #include "physics/wake.hpp"
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #include "physics/wake_avx512.hpp"
@@ -43,6 +44,25 @@ static void BM_WakeKernelAllPairs(benchmark::State& state) {
                                                  benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_WakeKernelAllPairs)->Arg(256)->Arg(1024)->Unit(benchmark::kMicrosecond);
+
+// The same particles with wake.model = "streaming" (docs/model.md 5.2); range(1) = 1 adds u1.
+static void BM_StreamingWakeKernelAllPairs(benchmark::State& state) {
+  const auto n = static_cast<std::size_t>(state.range(0));
+  std::mt19937_64 rng(2);
+  std::uniform_real_distribution<double> u(0.0, 1e-3), v(-0.05, 0.05);
+  Particles p;
+  for (std::size_t i = 0; i < n; ++i) p.push_back({u(rng), u(rng), u(rng)}, {v(rng), v(rng), v(rng)}, 0.8e-6, 2236.66, i);
+  PhysicsSet ps;
+  ps.field = AcousticField(AcousticParams{1400.0, 1.218, WaveKind::travelling, 0.0}, ps.gas);
+  ps.drag = Drag::make(DragLaw::oseen, ps.gas);
+  ps.effects.push_back(
+      std::make_unique<StreamingWake>(StreamingWakeParams{0.0, state.range(1) != 0, default_streaming_table()}));
+  Simulation sim(std::move(p), Box::open(), std::move(ps), IntegratorKind::exponential, 1e-6);
+  for (auto _ : state) sim.evaluate(0.0);
+  state.counters["pairs/s"] = benchmark::Counter(static_cast<double>(sim.counters().pair_evaluations),
+                                                 benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_StreamingWakeKernelAllPairs)->Args({256, 0})->Args({1024, 0})->Args({1024, 1})->Unit(benchmark::kMicrosecond);
 
 // The bare kernel on contiguous partner data (no gathers, no list): the ceiling for the step.
 static void BM_WakeKernelContiguous(benchmark::State& state) {
