@@ -22,6 +22,8 @@ int cmd_keys();
 int cmd_resume(const std::filesystem::path& dir, const CommonOptions& opt);
 int cmd_plot(const std::filesystem::path& dir);
 int cmd_streaming_table(const std::filesystem::path& output);
+int cmd_streaming(const std::filesystem::path& config, const std::filesystem::path& points,
+                  const std::filesystem::path& output, const std::filesystem::path& plot, const CommonOptions& opt);
 
 // Where the repository's examples/ and scripts/ are (next to the binary's source tree).
 std::filesystem::path source_dir();

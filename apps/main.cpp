@@ -59,6 +59,14 @@ int main(int argc, char** argv) {
   auto* stable = app.add_subcommand("streaming-table", "Build the table of the streaming wake (docs/streaming.md)");
   stable->add_option("-o,--output", st_out, "Table file (default data/streaming_table.csv in the source tree)");
 
+  fs::path sm_config, sm_points, sm_output, sm_plot;
+  auto* smean = app.add_subcommand("streaming", "Mean streaming field around particle 1 of a pair case at given points");
+  smean->add_option("--config", sm_config, "Pair case (TOML)")->required();
+  smean->add_option("--points", sm_points, "CSV with columns r_um, theta_deg (others copied)")->required();
+  smean->add_option("--output", sm_output, "CSV: the input plus u_r_mm_s, u_theta_mm_s and the quasi-steady average")->required();
+  smean->add_option("--plot", sm_plot, "PNG: streamlines of the streaming field next to the quasi-steady average");
+  add_sets(smean);
+
   auto* keys = app.add_subcommand("keys", "List every case key with its type, unit, default and accepted values");
 
   try {
@@ -78,6 +86,7 @@ int main(int argc, char** argv) {
       return cmd_validate(val_dir, val_case, val_table, !no_plots);
     }
     if (*keys) return cmd_keys();
+    if (*smean) return cmd_streaming(sm_config, sm_points, sm_output, sm_plot, common);
     if (*stable) return cmd_streaming_table(st_out.empty() ? source_dir() / "data/streaming_table.csv" : st_out);
     if (*resume) return cmd_resume(resume_dir, common);
     if (*plot) return cmd_plot(plot_dir);

@@ -78,3 +78,13 @@ get_property(all_tests DIRECTORY PROPERTY TESTS)
 foreach(t ${all_tests})
   set_property(TEST ${t} APPEND PROPERTY ENVIRONMENT OMP_NUM_THREADS=1)
 endforeach()
+
+# The streaming wake (docs/streaming.md): the mean field at points around particle 1.
+add_test(NAME cli.streaming_points
+  COMMAND sonodem streaming --config ${PROJECT_SOURCE_DIR}/examples/gonzalez2003/pairs_streaming.toml
+          --points ${PROJECT_SOURCE_DIR}/tests/data/streaming_points.csv --output ${CMAKE_CURRENT_BINARY_DIR}/streaming_points.csv
+          --set acoustic.frequency=1000)
+set_tests_properties(cli.streaming_points PROPERTIES PASS_REGULAR_EXPRESSION "W = 0.4164 m/s, delta = 69.55 um")
+add_test(NAME cli.streaming_pair_run COMMAND sonodem run ${PROJECT_SOURCE_DIR}/examples/gonzalez2003/pairs_streaming.toml
+         -o ${CMAKE_CURRENT_BINARY_DIR}/cli_streaming_run)
+set_tests_properties(cli.streaming_pair_run PROPERTIES PASS_REGULAR_EXPRESSION "agglomeration time: ")
