@@ -57,8 +57,10 @@ Vec3 streaming_wake_velocity(const Vec3& r, const StreamingSource& s, double ome
   if (first_order) {
     const double x = rr / s.radius_m;  // psi_D = D(x) sin^2: u_r = 2 c D / x^2, v = -D'(x) / x
     const std::complex<double> amp = s.slip * std::exp(std::complex<double>(0.0, -omega_t));
-    u_r += std::real(amp * s.first.disturbance(x)) * 2.0 * c / (x * x);
-    v -= std::real(amp * s.first.disturbance_r(x)) / x;
+    std::complex<double> d, d_r;
+    s.first.disturbance_and_derivative(x, d, d_r);
+    u_r += std::real(amp * d) * 2.0 * c / (x * x);
+    v -= std::real(amp * d_r) / x;
   }
   return (u_r + v * c) * e_r - Vec3{v, 0.0, 0.0};
 }

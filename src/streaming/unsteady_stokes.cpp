@@ -18,6 +18,11 @@ UnsteadyStokes::cd UnsteadyStokes::h_r(double r) const {
 }
 UnsteadyStokes::cd UnsteadyStokes::disturbance(double r) const { return a_ / r + b_ * h(r); }
 UnsteadyStokes::cd UnsteadyStokes::disturbance_r(double r) const { return -a_ / (r * r) + b_ * h_r(r); }
+void UnsteadyStokes::disturbance_and_derivative(double r, cd& d, cd& d_r) const {
+  const cd kr = k_ * r, e = std::exp(-kr), q = 1.0 / kr;
+  d = a_ / r + b_ * (1.0 + q) * e;
+  d_r = -a_ / (r * r) - b_ * k_ * e * (1.0 + q + q * q);
+}
 UnsteadyStokes::cd UnsteadyStokes::f(double r) const { return 0.5 * u0_ * r * r + disturbance(r); }
 UnsteadyStokes::cd UnsteadyStokes::f_r(double r) const { return u0_ * r - a_ / (r * r) + b_ * h_r(r); }
 UnsteadyStokes::cd UnsteadyStokes::zeta(double r) const { return b_ * k_ * k_ * h(r); }

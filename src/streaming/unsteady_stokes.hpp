@@ -23,6 +23,7 @@ class UnsteadyStokes {
   cd f_r(double r) const;          // df/dr
   cd disturbance(double r) const;  // f - U0 r^2 / 2
   cd disturbance_r(double r) const;  // its derivative
+  void disturbance_and_derivative(double r, cd& d, cd& d_r) const;  // both, one exponential
   cd zeta(double r) const;         // zeta_1(r)
   cd zeta_r(double r) const;
   cd force_over_6pi_eta_r() const; // from the wall vorticity

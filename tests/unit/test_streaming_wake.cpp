@@ -87,3 +87,13 @@ TEST(StreamingWake, FirstOrderPartOscillatesAndAveragesOut) {
   EXPECT_GT(peak, 0.0);
   EXPECT_LT(norm(mean), 1e-12 * peak);
 }
+
+TEST(StreamingUnsteadyStokes, CombinedDisturbanceMatchesSeparate) {
+  const UnsteadyStokes s(0.01, {1.0, 0.0});
+  for (double r : {1.0, 3.0, 40.0}) {
+    std::complex<double> d, d_r;
+    s.disturbance_and_derivative(r, d, d_r);
+    EXPECT_LT(std::abs(d - s.disturbance(r)), 1e-12 * (std::abs(d) + 1.0));
+    EXPECT_LT(std::abs(d_r - s.disturbance_r(r)), 1e-12 * (std::abs(d_r) + 1.0));
+  }
+}
