@@ -25,6 +25,7 @@ gtest_discover_tests(sonodem_unit DISCOVERY_TIMEOUT 60 PROPERTIES ${ONE_THREAD})
 add_executable(sonodem_validation
   validation/test_table1.cpp
   validation/test_flyash.cpp
+  validation/test_table1_streaming.cpp
 )
 target_link_libraries(sonodem_validation PRIVATE sonodem_config sonodem_core GTest::gtest_main)
 target_compile_definitions(sonodem_validation PRIVATE SONODEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
