@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include "../unit/streaming_helpers.hpp"
+#include "physics/streaming_wake.hpp"
+#include "streaming/streaming_table.hpp"
 
 using namespace sonodem::streaming;
 using namespace sonodem::test;
@@ -43,5 +45,41 @@ TEST(StreamingFull, MeanFieldMatchesReference) {
   for (const auto& [r_um, err] : ref.errors_at_each_r(res.mean)) {
     std::printf("  r = %5.0f um: max |u - u_ref| = %.3f %% of max |u_r|\n", r_um, 100.0 * err);
     EXPECT_LT(err, 0.01) << r_um;
+  }
+}
+
+// The table between its nodes against direct solves (finer grid, tighter periodic tolerance):
+// the error at each r (2 R <= r <= 10 delta) relative to max |u| on that sphere.
+TEST(StreamingFull, TableInterpolationErrorBetweenNodes) {
+  const auto table = sonodem::default_streaming_table();
+  for (const auto& [eps, m2] : {std::pair{8.5, 1e-3}, std::pair{6.0, 3.2e-3}, std::pair{8.5, 1.5e-3}}) {
+    const double delta = std::sqrt(2.0 / m2), w_re = 2.0 * eps * eps * m2;
+    const NormalisedStreaming ns(table->modes_at(eps, m2), table->eta_min(), table->eta_step());
+    StreamingParams p;
+    p.eps = eps;
+    p.m2 = m2;
+    p.grid.modes = 12;
+    p.grid.xi_max = std::log(std::max(1000.0, 100.0 * delta));
+    p.grid.radial_intervals = static_cast<int>(p.grid.xi_max / 0.03);
+    p.steps_per_period = 400;
+    p.max_periods = 80;
+    p.tol = 5e-4;
+    p.r_check = 10.0 * delta;
+    const StreamingResult res = solve_periodic_streaming(p);
+    double worst = 0.0;
+    for (double xi = std::log(2.0); xi <= std::log(10.0 * delta); xi += 0.05) {
+      const double r = std::exp(xi);
+      double d = 0.0, scale = 0.0;
+      for (int k = 0; k <= 36; ++k) {
+        const double mu = std::cos(std::numbers::pi * k / 36.0);
+        const PolarVelocity u = res.mean.at(r, mu), v = ns.at(r / delta, mu);
+        d = std::max({d, std::abs(u.u_r - w_re * v.u_r), std::abs(u.u_theta - w_re * v.u_theta)});
+        scale = std::max({scale, std::abs(u.u_r), std::abs(u.u_theta)});
+      }
+      worst = std::max(worst, d / scale);
+    }
+    std::printf("table at eps = %g, M2 = %g: interpolation error %.2f %% (direct solve: %d periods)\n", eps, m2,
+                100.0 * worst, res.periods);
+    EXPECT_LT(worst, 0.025);
   }
 }
