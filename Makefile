@@ -1,6 +1,6 @@
 # The two entry points of the README: `make run` (main job) and `make test` (whole suite);
 # `make python` installs the sonodem Python package for Debian's /usr/bin/python3.
-.PHONY: deps build run test bench python python-uninstall validate-long clean
+.PHONY: deps build run test bench python python-uninstall validate-streaming clean
 
 deps:
 	@./scripts/install-deps.sh
@@ -25,6 +25,9 @@ python: deps
 
 python-uninstall:
 	rm -rf "$$(/usr/bin/python3 -c "import sysconfig; print(sysconfig.get_path('platlib'))")/sonodem"
+
+validate-streaming: build
+	./build/tests/sonodem_streaming_validation
 
 bench: build
 	./build/bench/sonodem_bench

@@ -28,6 +28,9 @@ def main(csv_path, out_dir):
         ("sonodem, paper convention", column(rows, "t_sonodem_paper_ms"), dict(marker="^", color="tab:red")),
         ("sonodem, oseen convention", column(rows, "t_sonodem_oseen_ms"), dict(marker="v", color="tab:green")),
     ]
+    if "t_sonodem_streaming_ms" in rows[0]:
+        series.append(("sonodem, streaming wake", column(rows, "t_sonodem_streaming_ms"),
+                       dict(marker="P", color="tab:brown")))
     mpre = [
         ("paper DEM + MPRE", column(rows, "t_dem_mpre_ms"), dict(marker="D", color="tab:purple", mfc="none")),
         ("sonodem + MPRE (viscous)", column(rows, "t_sonodem_mpre_ms"), dict(marker="D", color="tab:orange")),

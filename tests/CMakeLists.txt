@@ -11,6 +11,8 @@ add_executable(sonodem_unit
   unit/test_config.cpp
   unit/test_stats.cpp
   unit/test_volume.cpp
+  unit/test_streaming.cpp
+  unit/test_streaming_wake.cpp
 )
 target_link_libraries(sonodem_unit PRIVATE sonodem_config sonodem_core GTest::gtest_main)
 target_include_directories(sonodem_unit PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
@@ -23,10 +25,17 @@ gtest_discover_tests(sonodem_unit DISCOVERY_TIMEOUT 60 PROPERTIES ${ONE_THREAD})
 add_executable(sonodem_validation
   validation/test_table1.cpp
   validation/test_flyash.cpp
+  validation/test_table1_streaming.cpp
 )
 target_link_libraries(sonodem_validation PRIVATE sonodem_config sonodem_core GTest::gtest_main)
 target_compile_definitions(sonodem_validation PRIVATE SONODEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(sonodem_validation DISCOVERY_TIMEOUT 60 PROPERTIES ${ONE_THREAD})
+
+# The streaming solver at full resolution (about a minute): `make validate-streaming`, not in ctest.
+add_executable(sonodem_streaming_validation validation/test_streaming_full.cpp)
+target_link_libraries(sonodem_streaming_validation PRIVATE sonodem_core GTest::gtest_main)
+target_include_directories(sonodem_streaming_validation PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(sonodem_streaming_validation PRIVATE SONODEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # The program itself: bad input exits non-zero with a message that names the key.
 set(EX ${PROJECT_SOURCE_DIR}/examples/gonzalez2003/pairs.toml)
@@ -93,3 +102,13 @@ get_property(all_tests DIRECTORY PROPERTY TESTS)
 foreach(t ${all_tests})
   set_property(TEST ${t} APPEND PROPERTY ENVIRONMENT OMP_NUM_THREADS=1)
 endforeach()
+
+# The streaming wake (docs/streaming.md): the mean field at points around particle 1.
+add_test(NAME cli.streaming_points
+  COMMAND sonodem streaming --config ${PROJECT_SOURCE_DIR}/examples/gonzalez2003/pairs_streaming.toml
+          --points ${PROJECT_SOURCE_DIR}/tests/data/streaming_points.csv --output ${CMAKE_CURRENT_BINARY_DIR}/streaming_points.csv
+          --set acoustic.frequency=1000)
+set_tests_properties(cli.streaming_points PROPERTIES PASS_REGULAR_EXPRESSION "W = 0.4164 m/s, delta = 69.55 um")
+add_test(NAME cli.streaming_pair_run COMMAND sonodem run ${PROJECT_SOURCE_DIR}/examples/gonzalez2003/pairs_streaming.toml
+         -o ${CMAKE_CURRENT_BINARY_DIR}/cli_streaming_run)
+set_tests_properties(cli.streaming_pair_run PROPERTIES PASS_REGULAR_EXPRESSION "agglomeration time: ")

@@ -4,6 +4,7 @@
 
 #include "physics/body_forces.hpp"
 #include "physics/radiation_pressure.hpp"
+#include "physics/streaming_wake.hpp"
 
 namespace sonodem {
 
@@ -26,7 +27,10 @@ EffectList make_effects(const CaseDef& def, const Gas& gas, double wake_cutoff_m
   EffectList effects;
   if (def.body.gravity || def.body.buoyancy)
     effects.push_back(std::make_unique<BodyForces>(BodyForceParams{def.body.gravity, def.body.buoyancy, def.body.g}, gas));
-  if (def.wake.enabled)
+  if (def.wake.enabled && def.wake.model == "streaming")
+    effects.push_back(std::make_unique<StreamingWake>(
+        StreamingWakeParams{wake_cutoff_m, def.wake.first_order, default_streaming_table()}));
+  else if (def.wake.enabled)
     effects.push_back(std::make_unique<Wake>(WakeParams{tangential_convention(def), wake_cutoff_m}));
   if (def.radiation_pressure.enabled) {
     auto rp = make_radiation_pressure(def.radiation_pressure.model, gas, 2.0 * kPi * def.acoustic.frequency, wake_cutoff_m);

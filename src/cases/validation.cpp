@@ -14,6 +14,9 @@ const std::vector<Experiment>& table1_experiments() {
       {"mpre", "Orth+AWK+MPRE (viscous)",
        {"wake.tangential=paper", "radiation_pressure.enabled=true", "radiation_pressure.model=viscous"},
        "t_dem_mpre_ms", "t_spec_mpre_ms"},
+      // docs/model.md 5.2: the wake of the unsteady Navier-Stokes equations (no paper counterpart;
+      // compared with the paper's Orth+AWK column).
+      {"streaming", "Orth+streaming wake", {"wake.model=streaming"}, "t_dem_ms", ""},
   };
   return list;
 }

@@ -18,7 +18,8 @@ struct Experiment {
   std::string spec_column;        // the specification's own times ("" = none)
 };
 
-// Orth+AWK in both tangential conventions, and Orth+AWK+MPRE (viscous radiation pressure).
+// Orth+AWK in both tangential conventions, Orth+AWK+MPRE (viscous radiation pressure), and the
+// streaming wake in place of the quasi-steady one.
 const std::vector<Experiment>& table1_experiments();
 
 struct ExperimentRun {
