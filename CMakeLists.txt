@@ -35,6 +35,8 @@ add_library(sonodem_core
   src/core/verlet_list.cpp
   src/core/contact.cpp
   src/core/integrator.cpp
+  src/core/averaged_integrator.cpp
+  src/physics/periodic_state.cpp
   src/core/simulation.cpp
   src/io/csv.cpp
   src/io/case_def.cpp

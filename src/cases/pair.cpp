@@ -15,7 +15,8 @@ Simulation make_pair_simulation(const CaseDef& def) {
   parts.push_back({}, initial_velocity(physics, p.radius_1, p.density_1), p.radius_1, p.density_1, 0);
   parts.push_back(p.separation * Vec3{std::cos(theta), 0.0, std::sin(theta)},
                   initial_velocity(physics, p.radius_2, p.density_2), p.radius_2, p.density_2, 1);
-  return Simulation(std::move(parts), Box::open(), std::move(physics), integrator_kind(def), time_step(def));
+  auto integrator = make_integrator(def, physics);
+  return Simulation(std::move(parts), Box::open(), std::move(physics), std::move(integrator), time_step(def));
 }
 
 namespace {
@@ -41,7 +42,7 @@ PairResult run_pair(const CaseDef& def, const std::function<void(const Trajector
   PairResult r;
   r.steps = sim.counters().steps;
   r.agglomerated = sim.counters().merges > 0;
-  if (r.agglomerated) r.t_agg_s = sim.time();
+  if (r.agglomerated) r.t_agg_s = sim.last_contact_time();
   else r.final_separation_m = norm(sim.particles().position(1) - sim.particles().position(0));
   if (sample && !r.agglomerated && r.steps % stride != 0) sample(sample_of(sim));
   return r;

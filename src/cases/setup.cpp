@@ -1,5 +1,6 @@
 #include "cases/setup.hpp"
 
+#include "core/averaged_integrator.hpp"
 #include "physics/body_forces.hpp"
 #include "physics/radiation_pressure.hpp"
 
@@ -43,6 +44,16 @@ PhysicsSet make_physics(const CaseDef& def, double wake_cutoff_m) {
 
 IntegratorKind integrator_kind(const CaseDef& def) {
   return def.integrator.scheme == "verlet" ? IntegratorKind::verlet : IntegratorKind::exponential;
+}
+
+std::unique_ptr<Integrator> make_integrator(const CaseDef& def, const PhysicsSet& physics, double max_step_drift_m) {
+  if (def.integrator.scheme != "averaged") return make_resolved_integrator(integrator_kind(def));
+  AveragedParams p;
+  p.phase_points = static_cast<int>(def.integrator.phase_points);
+  p.max_periods = static_cast<int>(def.integrator.max_periods);
+  p.gap_fraction = def.integrator.gap_fraction;
+  p.max_step_drift_m = max_step_drift_m;
+  return std::make_unique<AveragedIntegrator>(p, physics);
 }
 
 Vec3 initial_velocity(const PhysicsSet& ps, double radius_m, double density_kg_m3) {

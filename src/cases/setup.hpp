@@ -13,6 +13,9 @@ AcousticField make_field(const CaseDef& def, const Gas& gas);
 EffectList make_effects(const CaseDef& def, const Gas& gas, double wake_cutoff_m);
 PhysicsSet make_physics(const CaseDef& def, double wake_cutoff_m);
 IntegratorKind integrator_kind(const CaseDef& def);
+// The integrator of integrator.scheme, chosen once here. max_step_drift_m: for the averaged
+// scheme, the most a particle may drift per step (a share of a Verlet skin; 0 = no limit).
+std::unique_ptr<Integrator> make_integrator(const CaseDef& def, const PhysicsSet& physics, double max_step_drift_m = 0.0);
 TangentialConvention tangential_convention(const CaseDef& def);
 
 // Initial velocity of a lone particle on its periodic steady state at t = 0 (MODEL.md 9, 10):

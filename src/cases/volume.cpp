@@ -87,7 +87,9 @@ Simulation make_volume_simulation(const CaseDef& def) {
   Particles p = sample_volume_particles(def, physics, geo);
   const auto smallest = std::min_element(p.radius.begin(), p.radius.end());
   check_verlet_step(def, *smallest, def.volume.density);
-  Simulation sim(std::move(p), Box::cube(geo.edge_m), std::move(physics), integrator_kind(def), time_step(def),
+  // Averaged steps keep within the 5 % of the skin that the Verlet test leaves for one step.
+  auto integrator = make_integrator(def, physics, 0.04 * geo.skin_m);
+  Simulation sim(std::move(p), Box::cube(geo.edge_m), std::move(physics), std::move(integrator), time_step(def),
                  std::make_unique<VerletCellStrategy>(VerletParams{geo.cutoff_m, geo.skin_m}));
   sim.enable_timing(true);
   return sim;

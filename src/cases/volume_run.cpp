@@ -52,6 +52,7 @@ struct VolumeRun {
   VolumeRun(const CaseDef& d, fs::path out)
       : def(d), dir(std::move(out)), case_text(resolved_case_toml(d)), sim(make_volume_simulation(d)),
         total_steps(static_cast<std::int64_t>(std::ceil(d.t_end() / sim.dt() - 1e-9))) {
+    sim.set_tick_limit(total_steps);
     const auto& r = sim.particles().radius;
     outputs = std::make_unique<VolumeOutputs>(def, dir, sim.dt(), total_steps, sim.particles().size(),
                                               *std::min_element(r.begin(), r.end()), *std::max_element(r.begin(), r.end()));

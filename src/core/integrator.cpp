@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "core/simulation.hpp"
+
 namespace sonodem {
 
 void Rates::resize(std::size_t n) {
@@ -42,6 +44,64 @@ void verlet_drift(Particles& p, double dt, double frame_dx) {
     p.y[i] += dt * p.vy[i];
     p.z[i] += dt * p.vz[i];
   }
+}
+
+namespace {
+double frame_displacement(const Simulation& sim, double t, double dt) {  // [m]
+  const double q = sim.physics().entrainment.frame_factor();
+  return q != 0.0 ? q * sim.physics().field.displacement(t, t + dt) : 0.0;
+}
+
+// Shared by the resolved schemes: contacts along the straight path of the step (MODEL.md 8).
+class ResolvedIntegrator : public Integrator {
+ public:
+  std::vector<ContactPair> contacts(const Simulation& sim, double* first_contact_s) override {
+    *first_contact_s = sim.time();  // the end of the step of first contact (MODEL.md 9)
+    return find_swept_contacts(sim.step_start(), sim.particles(), sim.box(), sim.contact_candidates());
+  }
+};
+
+class ExponentialIntegrator final : public ResolvedIntegrator {
+ public:
+  std::string_view name() const override { return "exponential"; }
+  std::int64_t advance(Simulation& sim, std::int64_t) override {
+    const double t = sim.time(), dt = sim.dt();
+    sim.update_neighbours();  // may wrap and reorder the particles: before the start is captured
+    sim.capture_step_start();
+    const double frame_dx = frame_displacement(sim, t, dt);
+    // Rates from the start-of-step state with u_ac at mid-step (MODEL.md section 7).
+    const Rates& rates = sim.evaluate_rates(t + 0.5 * dt);
+    PhaseTimer timer(sim.mutable_phase_times(), PhaseTimes::integrate);
+    exponential_step(sim.mutable_particles(), rates, dt, frame_dx);
+    return 1;
+  }
+};
+
+class VerletIntegrator final : public ResolvedIntegrator {
+ public:
+  std::string_view name() const override { return "verlet"; }
+  std::int64_t advance(Simulation& sim, std::int64_t) override {
+    const double t = sim.time(), dt = sim.dt();
+    sim.update_neighbours();
+    sim.capture_step_start();
+    const double frame_dx = frame_displacement(sim, t, dt);
+    {
+      const Rates& rates = sim.evaluate_rates(t);
+      PhaseTimer timer(sim.mutable_phase_times(), PhaseTimes::integrate);
+      verlet_kick(sim.mutable_particles(), rates, 0.5 * dt);
+      verlet_drift(sim.mutable_particles(), dt, frame_dx);
+    }
+    const Rates& rates = sim.evaluate_rates(t + dt);
+    PhaseTimer timer(sim.mutable_phase_times(), PhaseTimes::integrate);
+    verlet_kick(sim.mutable_particles(), rates, 0.5 * dt);
+    return 1;
+  }
+};
+}  // namespace
+
+std::unique_ptr<Integrator> make_resolved_integrator(IntegratorKind kind) {
+  if (kind == IntegratorKind::verlet) return std::make_unique<VerletIntegrator>();
+  return std::make_unique<ExponentialIntegrator>();
 }
 
 }  // namespace sonodem

@@ -1,15 +1,42 @@
 #pragma once
-// Time integrators (MODEL.md section 7). Both work on the integrated velocity v_int and on
-// per-particle rates frozen at one evaluation: dv_int/dt = beta (u* - v_int) + a_ext, with
-// u* the gas velocity the particle relaxes toward, beta = C/m the drag rate and a_ext the
-// acceleration from all non-drag forces.
+// Time integrators (MODEL.md section 7). Every scheme is a type behind the Integrator interface,
+// chosen once when the simulation is set up; Simulation::step only calls it.
+//
+// The resolved schemes work on the integrated velocity v_int and on per-particle rates frozen at
+// one evaluation: dv_int/dt = beta (u* - v_int) + a_ext, with u* the gas velocity the particle
+// relaxes toward, beta = C/m the drag rate and a_ext the acceleration from all non-drag forces.
+#include <cstdint>
+#include <iosfwd>
+#include <memory>
+#include <string_view>
 #include <vector>
 
+#include "core/contact.hpp"
 #include "core/particles.hpp"
 
 namespace sonodem {
 
+class Simulation;
+
 enum class IntegratorKind { exponential, verlet };
+
+class Integrator {
+ public:
+  virtual ~Integrator() = default;
+  virtual std::string_view name() const = 0;
+  // Advances the particles by one step of at most max_ticks ticks (one tick = Simulation::dt());
+  // returns the ticks the step covered. The simulation adds them to its step counter.
+  virtual std::int64_t advance(Simulation& sim, std::int64_t max_ticks) = 0;
+  // Pairs that touched during the last advance, sorted by (i, j), and the time of the first
+  // contact [s] in *first_contact_s.
+  virtual std::vector<ContactPair> contacts(const Simulation& sim, double* first_contact_s) = 0;
+  // The integrator's own state, for checkpoints (nothing for the resolved schemes).
+  virtual void save(std::ostream&) const {}
+  virtual void load(std::istream&) {}
+};
+
+// "exponential" and "verlet": every acoustic period resolved in steps of dt.
+std::unique_ptr<Integrator> make_resolved_integrator(IntegratorKind kind);
 
 struct Rates {
   std::vector<double> ux, uy, uz;  // u* [m/s]

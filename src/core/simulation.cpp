@@ -1,29 +1,10 @@
 #include "core/simulation.hpp"
 
-#include <chrono>
+#include <climits>
 #include <cmath>
 
 namespace sonodem {
 
-namespace {
-// Adds the wall time of a scope to one phase; does nothing when timing is off (reading the clock
-// costs about as much as a whole two-particle step on some virtual machines).
-class PhaseTimer {
- public:
-  PhaseTimer(PhaseTimes& t, int phase) : t_(t), phase_(phase) {
-    if (t_.enabled) start_ = std::chrono::steady_clock::now();
-  }
-  ~PhaseTimer() {
-    if (t_.enabled)
-      t_.seconds[phase_] += std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
-  }
-
- private:
-  PhaseTimes& t_;
-  int phase_;
-  std::chrono::steady_clock::time_point start_;
-};
-}  // namespace
 
 const char* PhaseTimes::name(int phase) {
   static const char* names[] = {"neighbours", "forces", "integrate", "contacts", "observers"};
@@ -45,12 +26,12 @@ void AllPairsStrategy::after_merge(Particles& p, const Box&, NeighbourList& list
   list.build_all_pairs(p.size());
 }
 
-Simulation::Simulation(Particles particles, Box box, PhysicsSet physics, IntegratorKind integrator, double dt_s,
+Simulation::Simulation(Particles particles, Box box, PhysicsSet physics, std::unique_ptr<Integrator> integrator, double dt_s,
                        std::unique_ptr<NeighbourStrategy> neighbours)
     : particles_(std::move(particles)),
       box_(box),
       physics_(std::move(physics)),
-      integrator_(integrator),
+      integrator_(std::move(integrator)),
       dt_(dt_s),
       strategy_(neighbours ? std::move(neighbours) : std::make_unique<AllPairsStrategy>()) {
   neighbours_.clear();
@@ -71,7 +52,7 @@ void Simulation::evaluate(double t_field) {
   evaluate_rates(t_field);
 }
 
-void Simulation::evaluate_rates(double t_field) {
+const Rates& Simulation::evaluate_rates(double t_field) {
   Particles& p = particles_;
   const std::size_t n = p.size();
   PhaseTimer timer(times_, PhaseTimes::forces);
@@ -104,31 +85,12 @@ void Simulation::evaluate_rates(double t_field) {
     rates_.ay[i] = sums_.fy[i] * inv_mass;
     rates_.az[i] = sums_.fz[i] * inv_mass;
   }
+  return rates_;
 }
 
 void Simulation::step() {
-  const double t = time();
-  update_neighbours();  // may wrap and reorder the particles: before the start is captured
-  start_.capture(particles_);
-  const double q = physics_.entrainment.frame_factor();
-  const double frame_dx = q != 0.0 ? q * physics_.field.displacement(t, t + dt_) : 0.0;  // [m]
-  if (integrator_ == IntegratorKind::exponential) {
-    // Rates from the start-of-step state with u_ac at mid-step (MODEL.md section 7).
-    evaluate_rates(t + 0.5 * dt_);
-    PhaseTimer timer(times_, PhaseTimes::integrate);
-    exponential_step(particles_, rates_, dt_, frame_dx);
-  } else {
-    evaluate_rates(t);
-    {
-      PhaseTimer timer(times_, PhaseTimes::integrate);
-      verlet_kick(particles_, rates_, 0.5 * dt_);
-      verlet_drift(particles_, dt_, frame_dx);
-    }
-    evaluate_rates(t + dt_);
-    PhaseTimer timer(times_, PhaseTimes::integrate);
-    verlet_kick(particles_, rates_, 0.5 * dt_);
-  }
-  ++counters_.steps;
+  last_ticks_ = integrator_->advance(*this, tick_limit_ - counters_.steps);
+  counters_.steps += last_ticks_;
   resolve_contacts();
   PhaseTimer timer(times_, PhaseTimes::observers);
   for (Observer* obs : observers_) obs->on_step(*this);
@@ -138,7 +100,9 @@ void Simulation::resolve_contacts() {
   std::vector<MergeEvent> events;
   {
     PhaseTimer timer(times_, PhaseTimes::contacts);
-    auto pairs = find_swept_contacts(start_, particles_, box_, strategy_->contact_candidates());
+    double first_contact = 0.0;
+    auto pairs = integrator_->contacts(*this, &first_contact);
+    if (!pairs.empty()) contact_time_ = first_contact;
     MergeMap map;
     // A merged sphere can overlap a third particle: repeat until no overlap is left (MODEL.md 8).
     while (!pairs.empty()) {
@@ -156,6 +120,7 @@ void Simulation::resolve_contacts() {
 
 void Simulation::run_until(double t_end_s, const std::function<bool(const Simulation&)>& stop) {
   const auto total = static_cast<std::int64_t>(std::ceil(t_end_s / dt_ - 1e-9));
+  set_tick_limit(total);
   while (counters_.steps < total) {
     step();
     if (stop && stop(*this)) break;

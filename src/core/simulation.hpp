@@ -2,6 +2,8 @@
 // The simulation loop (MODEL.md sections 3, 7 and 8), shared by every scenario: evaluate the
 // effects, integrate one step, detect contacts along the step, merge, notify observers.
 #include <array>
+#include <climits>
+#include <chrono>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -27,6 +29,9 @@ class NeighbourStrategy {
   virtual void after_merge(Particles& p, const Box& box, NeighbourList& list, const MergeMap& map) = 0;
   // Pairs that may touch before the next rebuild, or nullptr for a search of all close pairs.
   virtual const std::vector<ContactPair>* contact_candidates() const { return nullptr; }
+  // Motion between the checks that the positions do not show [m] (the averaged integrator's
+  // relative oscillation within a period); lists built with a skin keep room for it.
+  virtual void set_motion_margin(double) {}
 };
 
 // Every pair, rebuilt when the particle count changes: for open boxes and few particles.
@@ -51,8 +56,26 @@ struct PhaseTimes {
   static const char* name(int phase);
 };
 
+// Adds the wall time of a scope to one phase; does nothing when timing is off (reading the clock
+// costs about as much as a whole two-particle step on some virtual machines).
+class PhaseTimer {
+ public:
+  PhaseTimer(PhaseTimes& t, int phase) : t_(t), phase_(phase) {
+    if (t_.enabled) start_ = std::chrono::steady_clock::now();
+  }
+  ~PhaseTimer() {
+    if (t_.enabled)
+      t_.seconds[phase_] += std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  }
+
+ private:
+  PhaseTimes& t_;
+  int phase_;
+  std::chrono::steady_clock::time_point start_;
+};
+
 struct SimulationCounters {
-  std::int64_t steps = 0;
+  std::int64_t steps = 0;             // ticks of dt (one per step for the resolved schemes)
   std::int64_t merges = 0;            // merge events (one per cluster)
   std::int64_t neighbour_builds = 0;
   std::uint64_t pair_evaluations = 0; // effect pair evaluations within the cutoff
@@ -60,10 +83,22 @@ struct SimulationCounters {
 
 class Simulation {
  public:
-  Simulation(Particles particles, Box box, PhysicsSet physics, IntegratorKind integrator, double dt_s,
+  // dt_s: one tick of the clock: the step of the resolved schemes, the period of the averaged one.
+  Simulation(Particles particles, Box box, PhysicsSet physics, std::unique_ptr<Integrator> integrator, double dt_s,
              std::unique_ptr<NeighbourStrategy> neighbours = nullptr);
+  Simulation(Particles particles, Box box, PhysicsSet physics, IntegratorKind integrator, double dt_s,
+             std::unique_ptr<NeighbourStrategy> neighbours = nullptr)
+      : Simulation(std::move(particles), box, std::move(physics), make_resolved_integrator(integrator), dt_s,
+                   std::move(neighbours)) {}
 
   void step();
+  // Steps never pass this many ticks (the end of the run); run_until sets it.
+  void set_tick_limit(std::int64_t ticks) { tick_limit_ = ticks; }
+  // Ticks covered by the last step (1 for the resolved schemes).
+  std::int64_t last_step_ticks() const { return last_ticks_; }
+  // Time of the first contact of the last step that had one [s] (the end of that step for the
+  // resolved schemes); negative before any contact.
+  double last_contact_time() const { return contact_time_; }
   // Steps until the time reaches t_end_s or stop(sim) returns true after a step.
   void run_until(double t_end_s, const std::function<bool(const Simulation&)>& stop = {});
   void add_observer(Observer* obs) { observers_.push_back(obs); }
@@ -88,17 +123,29 @@ class Simulation {
   void evaluate(double t_field_s);
   NeighbourStrategy& neighbour_strategy() { return *strategy_; }
   NeighbourList& mutable_neighbour_list() { return neighbours_; }
+  Integrator& integrator() { return *integrator_; }
+  const Integrator& integrator() const { return *integrator_; }
+
+  // --- for integrators --------------------------------------------------------------------
+  void update_neighbours();
+  void capture_step_start() { start_.capture(particles_); }
+  const StepStart& step_start() const { return start_; }
+  const std::vector<ContactPair>* contact_candidates() const { return strategy_->contact_candidates(); }
+  // Rates at the current state with u_ac at t_field_s (the neighbour list must be current).
+  const Rates& evaluate_rates(double t_field_s);
+  PhaseTimes& mutable_phase_times() { return times_; }
 
  private:
-  void update_neighbours();
-  void evaluate_rates(double t_field_s);
   void resolve_contacts();
 
   Particles particles_;
   Box box_;
   PhysicsSet physics_;
-  IntegratorKind integrator_;
+  std::unique_ptr<Integrator> integrator_;
   double dt_;
+  std::int64_t tick_limit_ = INT64_MAX;
+  std::int64_t last_ticks_ = 0;
+  double contact_time_ = -1.0;
   std::unique_ptr<NeighbourStrategy> strategy_;
   NeighbourList neighbours_;
   std::vector<Observer*> observers_;

@@ -149,7 +149,7 @@ bool VerletCellStrategy::needs_rebuild(const Particles& p) const {
   // Any pair's separation changed by at most top1 + top2; contact distances grew by at most
   // 2 growth. 5 % of the skin is kept for the motion during the coming step (far more than
   // one step moves at 250 steps per period).
-  return top1 + top2 + 2.0 * growth > 0.95 * params_.skin_m;
+  return top1 + top2 + 2.0 * growth + margin_m_ > 0.95 * params_.skin_m;
 }
 
 bool VerletCellStrategy::update(Particles& p, const Box& box, NeighbourList& list) {

@@ -26,6 +26,7 @@ class VerletCellStrategy final : public NeighbourStrategy {
   bool update(Particles& p, const Box& box, NeighbourList& list) override;
   void after_merge(Particles& p, const Box& box, NeighbourList& list, const MergeMap& map) override;
   const std::vector<ContactPair>* contact_candidates() const override { return &contacts_; }
+  void set_motion_margin(double margin_m) override { margin_m_ = margin_m; }
 
   const VerletParams& params() const { return params_; }
   // Builds unconditionally (also used by tests against the brute-force list).
@@ -38,6 +39,7 @@ class VerletCellStrategy final : public NeighbourStrategy {
   bool needs_rebuild(const Particles& p) const;
 
   VerletParams params_;
+  double margin_m_ = 0.0;  // see set_motion_margin [m]
   bool built_ = false;
   std::vector<double> ref_x_, ref_y_, ref_z_;  // positions at the last build [m]
   std::vector<double> ref_r_;                  // radii at the last build [m]

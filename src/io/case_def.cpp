@@ -47,9 +47,18 @@ const std::vector<KeySpec>& case_schema() {
       {"body.gravity", FIELD(body.gravity), "", "Gravity -m g e_z."},
       {"body.buoyancy", FIELD(body.buoyancy), "", "Buoyancy +rho_g V g e_z."},
       {"body.g", FIELD(body.g), "m/s^2", "Gravitational acceleration.", non_negative()},
-      {"integrator.scheme", FIELD(integrator.scheme), "", "Time integrator (MODEL.md 7).", {}, {"exponential", "verlet"}},
+      {"integrator.scheme", FIELD(integrator.scheme), "",
+       "Time integrator: resolved (MODEL.md 7) or period-averaged (docs/averaged.md).", {},
+       {"exponential", "verlet", "averaged"}},
       {"integrator.steps_per_period", FIELD(integrator.steps_per_period), "-", "Time steps per acoustic period n.",
        closed(4, 1e7)},
+      {"integrator.phase_points", FIELD(integrator.phase_points), "-",
+       "Averaged scheme: phase points Q per period at which the effects are evaluated.", closed(2, 4096)},
+      {"integrator.max_periods", FIELD(integrator.max_periods), "-", "Averaged scheme: periods per step at most.",
+       closed(1, 1e6)},
+      {"integrator.gap_fraction", FIELD(integrator.gap_fraction), "-",
+       "Averaged scheme: a step's relative drift of a pair at most this fraction of its surface gap.",
+       {0.0, 1.0, true, false}},
       {"run.t_end", FIELD(run.t_end), "s", "Simulated time; pair cases give up then (default 0.5; volume 10).",
        positive()},
       {"run.seed", FIELD(run.seed), "-", "Random seed (volume positions and radii).", closed(0, 9.2e18)},
@@ -247,6 +256,7 @@ std::string format_value(const CaseDef& def, const KeySpec& s) {
 }
 
 double time_step(const CaseDef& def) {
+  if (def.integrator.scheme == "averaged") return 1.0 / def.acoustic.frequency;
   return 1.0 / (def.acoustic.frequency * static_cast<double>(def.integrator.steps_per_period));
 }
 

@@ -57,8 +57,11 @@ struct BodyDef {
 };
 
 struct IntegratorDef {
-  std::string scheme = "exponential";  // "exponential" | "verlet"
-  std::int64_t steps_per_period = 250;
+  std::string scheme = "exponential";  // "exponential" | "verlet" | "averaged"
+  std::int64_t steps_per_period = 250;  // resolved schemes
+  std::int64_t phase_points = 16;       // averaged: effect evaluations per step Q
+  std::int64_t max_periods = 64;        // averaged: periods per step at most
+  double gap_fraction = 0.1;            // averaged: relative drift per step / smallest surface gap
 };
 
 struct RunDef {
@@ -149,7 +152,9 @@ bool is_set(const CaseDef& def, const KeySpec& spec);
 void validate(const CaseDef& def);
 // Refuses a velocity-Verlet step that is unstable for the smallest particle (MODEL.md 7).
 void check_verlet_step(const CaseDef& def, double smallest_radius_m, double density_kg_m3);
-double time_step(const CaseDef& def);  // dt = 1 / (f n) [s]
+// One tick of the clock [s]: dt = 1 / (f n) for the resolved schemes, the period 1 / f for the
+// averaged one (its steps are whole periods).
+double time_step(const CaseDef& def);
 
 // Markdown table of every key (for `sonodem keys` and docs/configuration.md).
 std::string describe_keys_markdown();

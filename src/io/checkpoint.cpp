@@ -61,6 +61,8 @@ void write_checkpoint(const fs::path& file, const Simulation& sim, const VerletC
   sim.neighbour_list().save(out);
   strategy.save(out);
   outputs.save(out);
+  // The integrator's own block, last (empty for the resolved schemes).
+  sim.integrator().save(out);
   write_file_atomically(file, out.str());
 }
 
@@ -81,6 +83,7 @@ void read_checkpoint(const fs::path& file, Simulation& sim, VerletCellStrategy& 
   sim.mutable_neighbour_list().load(in);
   strategy.load(in);
   outputs.load(in);
+  sim.integrator().load(in);
 }
 
 std::uint64_t state_hash(const Simulation& sim) {

@@ -15,8 +15,10 @@ namespace {
 std::int64_t stride_of(double interval_s, double dt) {
   return interval_s > 0.0 ? std::max<std::int64_t>(1, std::llround(interval_s / dt)) : 0;
 }
-bool due(std::int64_t step, std::int64_t stride, std::int64_t total) {
-  return stride > 0 && (step % stride == 0 || step == total);
+// A row is due when the last step reached or crossed a multiple of the stride (averaged steps
+// cover several ticks).
+bool due(std::int64_t step, std::int64_t covered, std::int64_t stride, std::int64_t total) {
+  return stride > 0 && (step / stride != (step - covered) / stride || step == total);
 }
 }  // namespace
 
@@ -56,10 +58,10 @@ void VolumeOutputs::start(const Simulation& sim) {
 }
 
 void VolumeOutputs::on_step(const Simulation& sim) {
-  const std::int64_t step = sim.counters().steps;
-  if (due(step, row_stride_, total_steps_)) write_row(sim);
-  if (due(step, hist_stride_, total_steps_)) write_distribution(sim);
-  if (due(step, vtk_stride_, total_steps_)) write_snapshot(sim);
+  const std::int64_t step = sim.counters().steps, covered = sim.last_step_ticks();
+  if (due(step, covered, row_stride_, total_steps_)) write_row(sim);
+  if (due(step, covered, hist_stride_, total_steps_)) write_distribution(sim);
+  if (due(step, covered, vtk_stride_, total_steps_)) write_snapshot(sim);
 }
 
 void VolumeOutputs::write_row(const Simulation& sim) {

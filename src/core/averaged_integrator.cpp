@@ -1,0 +1,277 @@
+#include "core/averaged_integrator.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <unordered_map>
+
+#include "core/serialize.hpp"
+#include "core/simulation.hpp"
+
+namespace sonodem {
+
+namespace {
+// Per (particle, phase point): wake w (3), pair force F (3) [N], lone slip s0 (x, z), lone drag
+// drive g0 = target u_ac - v_lone (x, z) [m/s], lone drag coefficient C0 [N s/m].
+constexpr std::size_t kPerPhase = 11;
+constexpr std::size_t kParallelThreshold = 256;
+constexpr char kStateTag[8] = "AVG-01";  // the integrator's block in a checkpoint
+constexpr std::size_t kWobble = 3;
+}  // namespace
+
+// Brings the previous step's oscillating deviation into the current particle order (rebuilds of
+// the neighbour list reorder the particles, merges remove some); zero where it is unknown.
+void AveragedIntegrator::align_wobble(const Particles& p) {
+  const std::size_t n = p.size(), nq = static_cast<std::size_t>(params_.phase_points), w = nq * kWobble;
+  if (wobble_ids_ == p.id && wobble_.size() == n * w) return;
+  std::unordered_map<std::int64_t, std::size_t> old;
+  for (std::size_t k = 0; k < wobble_ids_.size(); ++k) old.emplace(wobble_ids_[k], k);
+  std::vector<double> aligned(n * w, 0.0);
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto it = old.find(p.id[i]);
+    if (it != old.end() && wobble_.size() >= (it->second + 1) * w)
+      std::copy_n(wobble_.begin() + static_cast<std::ptrdiff_t>(it->second * w), w, aligned.begin() + static_cast<std::ptrdiff_t>(i * w));
+  }
+  wobble_ = std::move(aligned);
+  wobble_ids_ = p.id;
+}
+
+AveragedIntegrator::AveragedIntegrator(const AveragedParams& params, const PhysicsSet& physics)
+    : params_(params), states_(physics) {}
+
+void AveragedIntegrator::look_up_states(const Particles& p) {
+  const std::size_t n = p.size();
+  state_of_.resize(n);
+  dvx_.resize(n); dvy_.resize(n); dvz_.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const PeriodicState& s = states_.get(p.radius[i], p.density[i]);
+    state_of_[i] = &s;
+    double vx0, vz0;  // the lone state at the start of a period
+    s.velocity(0.0, vx0, vz0);
+    dvx_[i] = p.vx[i] - vx0; dvy_[i] = p.vy[i]; dvz_[i] = p.vz[i] - vz0;
+  }
+}
+
+// Every effect at Q phase points of the middle period of the step, at the oscillating positions
+// and slips (docs/averaged.md 2).
+void AveragedIntegrator::evaluate_phases(Simulation& sim, int periods) {
+  PhaseTimer timer(sim.mutable_phase_times(), PhaseTimes::forces);
+  const Particles& p = sim.particles();
+  const PhysicsSet& ps = sim.physics();
+  const std::size_t n = p.size(), nq = static_cast<std::size_t>(params_.phase_points);
+  const double period = sim.dt(), t0 = sim.time();
+  const double qf = ps.entrainment.frame_factor(), target = ps.entrainment.target_factor();
+  phase_ = p;
+  align_wobble(p);
+  slip_x_.resize(n); slip_y_.resize(n); slip_z_.resize(n);
+  per_phase_.resize(n * nq * kPerPhase);
+  EffectSums sums;
+  for (std::size_t q = 0; q < nq; ++q) {
+    const double tq = (static_cast<double>(q) + 0.5) * period / static_cast<double>(nq);
+    const double drift_t = tq + 0.5 * (periods - 1) * period;  // time of the middle period's phase point
+    const double u = ps.field.velocity(t0 + tq);
+    for (std::size_t i = 0; i < n; ++i) {
+      const PeriodicState& s = *state_of_[i];
+      double vx, vz, xx, xz;
+      s.velocity(tq, vx, vz);
+      s.displacement(tq, xx, xz);
+      const double* o = &wobble_[(i * nq + q) * kWobble];
+      // Positions on the straight drift; velocities with the oscillating part of the deviation.
+      phase_.x[i] = p.x[i] + xx + (s.mean_x() + dvx_[i]) * drift_t;
+      phase_.y[i] = p.y[i] + dvy_[i] * drift_t;
+      phase_.z[i] = p.z[i] + xz + (s.mean_z() + dvz_[i]) * drift_t;
+      phase_.vx[i] = vx + dvx_[i] + o[0]; phase_.vy[i] = dvy_[i] + o[1]; phase_.vz[i] = vz + dvz_[i] + o[2];
+      slip_x_[i] = (1.0 - qf) * u - phase_.vx[i];
+      slip_y_[i] = -phase_.vy[i];
+      slip_z_[i] = -phase_.vz[i];
+      double* r = &per_phase_[(i * nq + q) * kPerPhase];
+      r[6] = (1.0 - qf) * u - vx; r[7] = -vz;  // lone slip s0
+      r[8] = target * u - vx;     r[9] = -vz;  // lone drive g0
+      r[10] = ps.drag.coefficient(p.radius[i], std::hypot(r[6], r[7]));
+    }
+    sums.reset(n);
+    const EffectContext ctx{phase_, sim.neighbour_list(), sim.box(), ps.gas, ps.drag, ps.field, t0 + tq, u,
+                            slip_x_, slip_y_, slip_z_};
+    for (const auto& effect : ps.effects) effect->accumulate(ctx, sums);
+    sim.mutable_counters().pair_evaluations += sums.pair_evaluations;
+    for (std::size_t i = 0; i < n; ++i) {
+      double* r = &per_phase_[(i * nq + q) * kPerPhase];
+      // The body forces are in the lone state already: F is what the pair effects add.
+      const double body = p.mass(i) * states_.body_acceleration(p.density[i]);
+      r[0] = sums.wx[i]; r[1] = sums.wy[i]; r[2] = sums.wz[i];
+      r[3] = sums.fx[i]; r[4] = sums.fy[i]; r[5] = sums.fz[i] - body;
+    }
+  }
+}
+
+// The deviation over the step, exactly over each sub-step with frozen rates (docs/averaged.md 3).
+void AveragedIntegrator::integrate(Simulation& sim, int periods) {
+  PhaseTimer timer(sim.mutable_phase_times(), PhaseTimes::integrate);
+  Particles& p = sim.mutable_particles();
+  const Drag& drag = sim.physics().drag;
+  const std::size_t n = p.size(), nq = static_cast<std::size_t>(params_.phase_points);
+  const double period = sim.dt(), h = period / static_cast<double>(nq);
+  wobble_next_.assign(n * nq * kWobble, 0.0);
+  auto one = [&](std::size_t i) {
+    const PeriodicState& s = *state_of_[i];
+    const double radius = p.radius[i], inv_mass = 1.0 / p.mass(i);
+    double dvx = dvx_[i], dvy = dvy_[i], dvz = dvz_[i], ox = 0.0, oy = 0.0, oz = 0.0;
+    for (int m = 0; m < periods; ++m) {
+      const double vx0 = dvx, vy0 = dvy, vz0 = dvz;  // at the period start
+      for (std::size_t q = 0; q < nq; ++q) {
+        const double* r = &per_phase_[(i * nq + q) * kPerPhase];
+        const double sx = r[6] + r[0] - dvx, sy = r[1] - dvy, sz = r[7] + r[2] - dvz;
+        const double c = drag.coefficient(radius, std::sqrt(sx * sx + sy * sy + sz * sz));
+        const double b = c * inv_mass, ratio = 1.0 - r[10] / c;  // beta [1/s]; Oseen part of the response
+        // dv relaxes at rate beta toward w + (1 - C0/C) g0 + F/C (docs/averaged.md 3).
+        const double vix = r[0] + ratio * r[8] + r[3] / c, viy = r[1] + r[4] / c, viz = r[2] + ratio * r[9] + r[5] / c;
+        const double one_minus_e = -std::expm1(-b * h), lag = one_minus_e / b;
+        if (m == periods - 1) {
+          // The deviation at the phase point (mid sub-step), relative to the period start; the
+          // trend over the period is taken out below.
+          const double half_e = std::exp(-0.5 * b * h);
+          double* o = &wobble_next_[(i * nq + q) * kWobble];
+          o[0] = vix + (dvx - vix) * half_e - vx0; o[1] = viy + (dvy - viy) * half_e - vy0;
+          o[2] = viz + (dvz - viz) * half_e - vz0;
+        }
+        ox += vix * h + (dvx - vix) * lag; oy += viy * h + (dvy - viy) * lag; oz += viz * h + (dvz - viz) * lag;
+        dvx = vix + (dvx - vix) * (1.0 - one_minus_e);
+        dvy = viy + (dvy - viy) * (1.0 - one_minus_e);
+        dvz = viz + (dvz - viz) * (1.0 - one_minus_e);
+      }
+      if (m == periods - 1) {
+        // Only the oscillation is fed back: less the linear trend of the period (a transient or
+        // an accelerating approach), which the next step's start velocity carries already.
+        const double gx = dvx - vx0, gy = dvy - vy0, gz = dvz - vz0;  // change over the period
+        for (std::size_t q = 0; q < nq; ++q) {
+          const double f = (q + 0.5) * h / period;
+          double* o = &wobble_next_[(i * nq + q) * kWobble];
+          o[0] -= gx * f; o[1] -= gy * f; o[2] -= gz * f;
+        }
+      }
+    }
+    double vx0, vz0;
+    s.velocity(0.0, vx0, vz0);
+    const double span = periods * period;  // [s]
+    p.x[i] += s.mean_x() * span + ox; p.y[i] += oy; p.z[i] += s.mean_z() * span + oz;
+    p.vx[i] = vx0 + dvx; p.vy[i] = dvy; p.vz[i] = vz0 + dvz;
+  };
+  if (n >= kParallelThreshold) {
+#pragma omp parallel for schedule(static)
+    for (std::size_t i = 0; i < n; ++i) one(i);
+  } else {
+    for (std::size_t i = 0; i < n; ++i) one(i);
+  }
+  // The first step carries the start-up transient toward the Oseen state: nothing to feed back.
+  if (steps_ == 0) std::fill(wobble_next_.begin(), wobble_next_.end(), 0.0);
+  wobble_.swap(wobble_next_);
+  wobble_ids_ = p.id;
+}
+
+std::int64_t AveragedIntegrator::advance(Simulation& sim, std::int64_t max_ticks) {
+  const int periods = static_cast<int>(std::clamp<std::int64_t>(std::min(next_periods_, max_ticks), 1, params_.max_periods));
+  // The list is checked at whole periods; the relative oscillation can carry pairs farther.
+  look_up_states(sim.particles());
+  double top1 = 0.0, top2 = 0.0;
+  for (const PeriodicState* s : state_of_) {
+    if (s->excursion > top1) { top2 = top1; top1 = s->excursion; } else if (s->excursion > top2) { top2 = s->excursion; }
+  }
+  sim.neighbour_strategy().set_motion_margin(top1 + top2);
+  sim.update_neighbours();  // may reorder the particles
+  look_up_states(sim.particles());
+  sim.capture_step_start();
+  evaluate_phases(sim, periods);
+  integrate(sim, periods);
+  periods_ = periods;
+  ++steps_;
+  return periods;
+}
+
+std::vector<ContactPair> AveragedIntegrator::contacts(const Simulation& sim, double* first_contact_s) {
+  PhaseTimer timer(const_cast<Simulation&>(sim).mutable_phase_times(), PhaseTimes::contacts);
+  const Particles& p = sim.particles();
+  const StepStart& st = sim.step_start();
+  const Box& box = sim.box();
+  const std::size_t n = p.size();
+  const double period = sim.dt(), t_start = sim.time() - periods_ * period;
+  const int samples = params_.contact_samples;
+  double allowed = static_cast<double>(params_.max_periods);  // periods for the next step
+  double first = std::numeric_limits<double>::max();
+  std::vector<ContactPair> touching;
+  auto test = [&](std::uint32_t i, std::uint32_t j) {
+    const Vec3 d0 = box.minimum_image(Vec3{st.x[i] - st.x[j], st.y[i] - st.y[j], st.z[i] - st.z[j]});
+    const Vec3 move = Vec3{p.x[i] - st.x[i], p.y[i] - st.y[i], p.z[i] - st.z[i]} -
+                      Vec3{p.x[j] - st.x[j], p.y[j] - st.y[j], p.z[j] - st.z[j]};
+    const Vec3 d1 = d0 + move;
+    const PeriodicState &si = *state_of_[i], &sj = *state_of_[j];
+    const double contact = p.radius[i] + p.radius[j], swing = si.excursion + sj.excursion;
+    // Next step: the relative drift may close at most gap_fraction of the surface gap.
+    const double drift = norm(move) / periods_;  // per period [m]
+    const double gap = norm(d1) - contact - swing;
+    if (drift > 0.0) allowed = std::min(allowed, params_.gap_fraction * std::max(gap, 0.0) / drift);
+    if (!swept_contact(d0, d1, contact + swing)) return;
+    // Fine search along the step: mean drift (straight) plus the relative oscillation.
+    Vec3 prev = d0;
+    for (int m = 0; m < periods_; ++m)
+      for (int k = 1; k <= samples; ++k) {
+        const double tau = period * k / samples;
+        double xi, zi, xj, zj;
+        si.displacement(tau, xi, zi);
+        sj.displacement(tau, xj, zj);
+        const double f = (m + static_cast<double>(k) / samples) / periods_;
+        const Vec3 cur = d0 + f * move + Vec3{xi - xj, 0.0, zi - zj};
+        if (swept_contact(prev, cur, contact)) {
+          touching.push_back({std::min(i, j), std::max(i, j)});
+          first = std::min(first, t_start + m * period + tau);
+          return;
+        }
+        prev = cur;
+      }
+  };
+  if (const auto* candidates = sim.contact_candidates()) {
+    for (const ContactPair& c : *candidates) test(c.i, c.j);
+  } else {
+    for (std::uint32_t i = 0; i < n; ++i)
+      for (std::uint32_t j = i + 1; j < n; ++j) test(i, j);
+  }
+  next_periods_ = std::clamp<std::int64_t>(static_cast<std::int64_t>(std::floor(allowed)), 1, params_.max_periods);
+  if (params_.max_step_drift_m > 0.0 && n > 0) {
+    // Each particle's drift relative to the mean stays within the Verlet list's step allowance.
+    double mx = 0.0, my = 0.0, mz = 0.0;
+    for (std::size_t i = 0; i < n; ++i) { mx += p.x[i] - st.x[i]; my += p.y[i] - st.y[i]; mz += p.z[i] - st.z[i]; }
+    mx /= n; my /= n; mz /= n;
+    double worst = 0.0;
+    for (std::size_t i = 0; i < n; ++i)
+      worst = std::max(worst, std::hypot(p.x[i] - st.x[i] - mx, p.y[i] - st.y[i] - my, p.z[i] - st.z[i] - mz));
+    const double per_period = worst / periods_;
+    if (per_period > 0.0)
+      next_periods_ = std::clamp<std::int64_t>(
+          std::min<std::int64_t>(next_periods_, static_cast<std::int64_t>(params_.max_step_drift_m / per_period)), 1,
+          params_.max_periods);
+  }
+  std::sort(touching.begin(), touching.end(),
+            [](const ContactPair& a, const ContactPair& b) { return a.i != b.i ? a.i < b.i : a.j < b.j; });
+  touching.erase(std::unique(touching.begin(), touching.end()), touching.end());
+  *first_contact_s = touching.empty() ? sim.time() : first;
+  return touching;
+}
+
+void AveragedIntegrator::save(std::ostream& out) const {
+  out.write(kStateTag, sizeof kStateTag);
+  write_value(out, next_periods_);
+  write_value(out, steps_);
+  write_vector(out, wobble_);
+  write_vector(out, wobble_ids_);
+}
+
+void AveragedIntegrator::load(std::istream& in) {
+  char tag[sizeof kStateTag];
+  if (!in.read(tag, sizeof tag) || !std::equal(tag, tag + sizeof tag, kStateTag))
+    throw std::runtime_error("checkpoint: the averaged integrator's state is missing");
+  read_value(in, next_periods_);
+  read_value(in, steps_);
+  read_vector(in, wobble_);
+  read_vector(in, wobble_ids_);
+}
+
+}  // namespace sonodem

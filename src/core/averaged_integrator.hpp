@@ -1,0 +1,72 @@
+#pragma once
+// The period-averaged integrator (integrator.scheme = "averaged"; docs/averaged.md, built on
+// docs/model.md 3-8). Steps are whole acoustic periods. Each particle's fast oscillation is the
+// periodic state of a lone particle of its size (physics/periodic_state.hpp); only the slow
+// deviation dv = v_int - v_lone is integrated:
+//
+//   m d(dv)/dt = C(|s|) s - C(|s0|) s0 + F,     s = s0 + w - dv
+//
+// with s0 the lone slip, w the wake and F the pair forces (every Effect less the body forces,
+// which the lone state holds). The effects are evaluated at Q phase points of the period, at the
+// oscillating positions and slips of the middle period of the step, and dv is integrated exactly
+// over each of the Q sub-steps with the rates frozen there: the period average of the drag
+// response, the correlation of the Oseen drag coefficient with the oscillating wake and the drift
+// inertia all follow from that integration. Contacts: the closest approach of the relative path
+// (mean drift plus relative oscillation) sampled along the step.
+#include <cstdint>
+#include <vector>
+
+#include "core/integrator.hpp"
+#include "core/physics_set.hpp"
+#include "physics/periodic_state.hpp"
+
+namespace sonodem {
+
+struct AveragedParams {
+  int phase_points = 16;         // Q: effect evaluations per step
+  int max_periods = 64;          // periods per step at most
+  double gap_fraction = 0.1;     // relative drift per step <= this fraction of the smallest surface gap
+  double max_step_drift_m = 0.0; // any particle's drift per step at most [m] (Verlet skin); 0 = none
+  int contact_samples = 256;     // relative positions per period in the contact search
+};
+
+class AveragedIntegrator final : public Integrator {
+ public:
+  AveragedIntegrator(const AveragedParams& params, const PhysicsSet& physics);
+  std::string_view name() const override { return "averaged"; }
+  std::int64_t advance(Simulation& sim, std::int64_t max_ticks) override;
+  std::vector<ContactPair> contacts(const Simulation& sim, double* first_contact_s) override;
+  void save(std::ostream& out) const override;
+  void load(std::istream& in) override;
+
+  const AveragedParams& params() const { return params_; }
+  std::int64_t steps() const { return steps_; }
+  std::int64_t next_periods() const { return next_periods_; }
+  PeriodicStates& states() { return states_; }
+
+ private:
+  void look_up_states(const Particles& p);
+  void evaluate_phases(Simulation& sim, int periods);
+  void integrate(Simulation& sim, int periods);
+
+  AveragedParams params_;
+  PeriodicStates states_;
+  // Saved in checkpoints: the length of the next step and the step count.
+  std::int64_t next_periods_ = 1;
+  std::int64_t steps_ = 0;
+  // Scratch of one step.
+  int periods_ = 0;
+  std::vector<const PeriodicState*> state_of_;
+  std::vector<double> dvx_, dvy_, dvz_;  // deviation at the start of the step [m/s]
+  std::vector<double> per_phase_;        // kPerPhase values per (particle, phase point)
+  // The oscillating part of the deviation velocity within the last period of the previous step,
+  // per (particle, phase point) (3 values), and the ids of the particles they belong to: the
+  // wake of j uses the slip u_ac - v_j with all of v_j, as in the resolved schemes.
+  std::vector<double> wobble_, wobble_next_;
+  std::vector<std::int64_t> wobble_ids_;
+  void align_wobble(const Particles& p);
+  Particles phase_;                      // the particles at one phase point
+  std::vector<double> slip_x_, slip_y_, slip_z_;
+};
+
+}  // namespace sonodem

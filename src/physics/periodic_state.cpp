@@ -1,0 +1,145 @@
+#include "physics/periodic_state.hpp"
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+
+namespace sonodem {
+
+namespace {
+// Sums c0 + sum_h (a_h cos(h x) + b_h sin(h x)) by the angle-addition recurrence.
+double series(const std::vector<double>& c, double x) {
+  const double c1 = std::cos(x), s1 = std::sin(x);
+  double ch = 1.0, sh = 0.0, sum = c[0];
+  for (std::size_t k = 1; k + 1 < c.size(); k += 2) {
+    const double cn = ch * c1 - sh * s1;
+    sh = sh * c1 + ch * s1;
+    ch = cn;
+    sum += c[k] * ch + c[k + 1] * sh;
+  }
+  return sum;
+}
+// Integral over [0, t] of the series less its mean: sum_h (a_h sin(h x) + b_h (1 - cos(h x))) / (h omega).
+double series_integral(const std::vector<double>& c, double x, double omega) {
+  const double c1 = std::cos(x), s1 = std::sin(x);
+  double ch = 1.0, sh = 0.0, sum = 0.0;
+  int h = 1;
+  for (std::size_t k = 1; k + 1 < c.size(); k += 2, ++h) {
+    const double cn = ch * c1 - sh * s1;
+    sh = sh * c1 + ch * s1;
+    ch = cn;
+    sum += (c[k] * sh + c[k + 1] * (1.0 - ch)) / (h * omega);
+  }
+  return sum;
+}
+}  // namespace
+
+void PeriodicState::velocity(double t, double& vx, double& vz) const {
+  const double x = omega * t;
+  vx = series(cx, x);
+  vz = series(cz, x);
+}
+
+void PeriodicState::displacement(double t, double& xi_x, double& xi_z) const {
+  const double x = omega * t;
+  // The lab x velocity is v_int_x + q_p u_ac: the imposed part only changes the first harmonic.
+  xi_x = series_integral(cx, x, omega) + (lab_shift_a1 * std::sin(x) + lab_shift_b1 * (1.0 - std::cos(x))) / omega;
+  xi_z = series_integral(cz, x, omega);
+}
+
+PeriodicStates::PeriodicStates(const PhysicsSet& ps, int harmonics)
+    : gas_(ps.gas), field_(ps.field), drag_(ps.drag), entrainment_(ps.entrainment), body_(ps.body),
+      harmonics_(harmonics) {}
+
+double PeriodicStates::body_acceleration(double density) const {
+  double a_z = 0.0;  // MODEL.md 3: -g + (rho_g / rho_p) g [m/s^2]
+  if (body_.gravity) a_z -= body_.g;
+  if (body_.buoyancy) a_z += gas_.density / density * body_.g;
+  return a_z;
+}
+
+const PeriodicState& PeriodicStates::get(double radius, double density) {
+  const Key key{std::bit_cast<std::uint64_t>(radius), std::bit_cast<std::uint64_t>(density)};
+  auto it = cache_.find(key);
+  if (it == cache_.end()) it = cache_.emplace(key, compute(radius, density)).first;
+  return it->second;
+}
+
+// MODEL.md 4 and 9: the lone Stokes particle, exactly.
+PeriodicState PeriodicStates::stokes(double radius, double density) const {
+  PeriodicState s;
+  s.omega = field_.omega();
+  const double tau = relaxation_time(radius, density, gas_);
+  const double wt = s.omega * tau, q = 1.0 / std::sqrt(1.0 + wt * wt);
+  const double a = field_.amplitude(), phi = field_.phase() - std::atan(wt);
+  const bool dynamic = entrainment_.mode == EntrainmentMode::dynamic;
+  s.cx = {0.0, dynamic ? a * q * std::sin(phi) : 0.0, dynamic ? a * q * std::cos(phi) : 0.0};
+  s.cz = {tau * body_acceleration(density), 0.0, 0.0};
+  return s;
+}
+
+PeriodicState PeriodicStates::compute(double radius, double density) const {
+  PeriodicState s = stokes(radius, density);
+  const double omega = s.omega, a = field_.amplitude(), phi0 = field_.phase();
+  const double qf = entrainment_.frame_factor(), target = entrainment_.target_factor();
+  s.lab_shift_a1 = qf * a * std::sin(phi0);
+  s.lab_shift_b1 = qf * a * std::cos(phi0);
+  if (drag_.law == DragLaw::oseen) {
+    // Integrate dv/dt = beta(|s|) (target u_ac - v) + a_b e_z from the Stokes state until it repeats;
+    // over each sub-step beta is frozen at the midpoint (predicted) and the sinusoid is exact.
+    const double mass = density * sphere_volume(radius), a_b = body_acceleration(density);
+    constexpr int kSub = 512;
+    const double period = 2.0 * kPi / omega, h = period / kSub;
+    auto beta = [&](double vx, double vz, double t) {
+      const double sx = (1.0 - qf) * a * std::sin(omega * t + phi0) - vx;
+      return drag_.coefficient(radius, std::hypot(sx, vz)) / mass;
+    };
+    auto forced = [&](double b, double t) {  // periodic particular solution of dv/dt = b (target u - v)
+      const double x = omega * t + phi0;
+      return target * a * b / (b * b + omega * omega) * (b * std::sin(x) - omega * std::cos(x));
+    };
+    auto advance = [&](double& vx, double& vz, double t, double dt, double b) {
+      const double e = std::exp(-b * dt), vz_inf = a_b / b;
+      vx = forced(b, t + dt) + (vx - forced(b, t)) * e;
+      vz = vz_inf + (vz - vz_inf) * e;
+    };
+    double vx = s.cx[1], vz = s.cz[0];  // the Stokes state at t = 0 (cos coefficient a_1)
+    std::vector<double> sx(kSub), sz(kSub);
+    for (int period_count = 0; period_count < 2000; ++period_count) {
+      const double vx0 = vx, vz0 = vz;
+      for (int k = 0; k < kSub; ++k) {
+        const double t = k * h;
+        sx[k] = vx; sz[k] = vz;
+        double mx = vx, mz = vz;
+        advance(mx, mz, t, 0.5 * h, beta(vx, vz, t));
+        advance(vx, vz, t, h, beta(mx, mz, t + 0.5 * h));
+      }
+      const double change = std::hypot(vx - vx0, vz - vz0);
+      if (period_count > 0 && change <= 1e-14 * (std::abs(a) + std::abs(vz)) + 1e-300) break;
+    }
+    // Project the last period on H harmonics (exact for the sampled trigonometric polynomial).
+    s.cx.assign(2 * harmonics_ + 1, 0.0);
+    s.cz.assign(2 * harmonics_ + 1, 0.0);
+    for (int k = 0; k < kSub; ++k) {
+      s.cx[0] += sx[k] / kSub;
+      s.cz[0] += sz[k] / kSub;
+      for (int hh = 1; hh <= harmonics_; ++hh) {
+        const double x = 2.0 * kPi * hh * k / kSub, c = std::cos(x), sn = std::sin(x);
+        s.cx[2 * hh - 1] += 2.0 * sx[k] * c / kSub; s.cx[2 * hh] += 2.0 * sx[k] * sn / kSub;
+        s.cz[2 * hh - 1] += 2.0 * sz[k] * c / kSub; s.cz[2 * hh] += 2.0 * sz[k] * sn / kSub;
+      }
+    }
+  }
+  // Oscillation relative to the gas, for contact bounds and neighbour-list margins.
+  const double ga = a * std::sin(phi0), gb = a * std::cos(phi0);
+  for (int k = 0; k < 256; ++k) {
+    const double t = (2.0 * kPi / omega) * k / 256.0, x = omega * t;
+    double xx, xz;
+    s.displacement(t, xx, xz);
+    xx -= (ga * std::sin(x) + gb * (1.0 - std::cos(x))) / omega;
+    s.excursion = std::max(s.excursion, std::hypot(xx, xz));
+  }
+  return s;
+}
+
+}  // namespace sonodem
