@@ -112,12 +112,14 @@ void AveragedIntegrator::integrate(Simulation& sim, int periods) {
   const std::size_t n = p.size(), nq = static_cast<std::size_t>(params_.phase_points);
   const double period = sim.dt(), h = period / static_cast<double>(nq);
   wobble_next_.assign(n * nq * kWobble, 0.0);
+  path_.assign(n * nq * 3, 0.0);
+  path_max_.assign(n, 0.0);
   auto one = [&](std::size_t i) {
     const PeriodicState& s = *state_of_[i];
     const double radius = p.radius[i], inv_mass = 1.0 / p.mass(i);
     double dvx = dvx_[i], dvy = dvy_[i], dvz = dvz_[i], ox = 0.0, oy = 0.0, oz = 0.0;
     for (int m = 0; m < periods; ++m) {
-      const double vx0 = dvx, vy0 = dvy, vz0 = dvz;  // at the period start
+      const double vx0 = dvx, vy0 = dvy, vz0 = dvz, px0 = ox, py0 = oy, pz0 = oz;  // at the period start
       for (std::size_t q = 0; q < nq; ++q) {
         const double* r = &per_phase_[(i * nq + q) * kPerPhase];
         const double sx = r[6] + r[0] - dvx, sy = r[1] - dvy, sz = r[7] + r[2] - dvz;
@@ -138,8 +140,19 @@ void AveragedIntegrator::integrate(Simulation& sim, int periods) {
         dvx = vix + (dvx - vix) * (1.0 - one_minus_e);
         dvy = viy + (dvy - viy) * (1.0 - one_minus_e);
         dvz = viz + (dvz - viz) * (1.0 - one_minus_e);
+        if (m == periods - 1) {
+          double* c = &path_[(i * nq + q) * 3];
+          c[0] = ox - px0; c[1] = oy - py0; c[2] = oz - pz0;
+        }
       }
       if (m == periods - 1) {
+        const double cx = ox - px0, cy = oy - py0, cz = oz - pz0;  // the chord of the period
+        for (std::size_t q = 0; q < nq; ++q) {
+          const double f = (q + 1.0) / static_cast<double>(nq);
+          double* c = &path_[(i * nq + q) * 3];
+          c[0] -= cx * f; c[1] -= cy * f; c[2] -= cz * f;
+          path_max_[i] = std::max(path_max_[i], std::sqrt(c[0] * c[0] + c[1] * c[1] + c[2] * c[2]));
+        }
         // Only the oscillation is fed back: less the linear trend of the period (a transient or
         // an accelerating approach), which the next step's start velocity carries already.
         const double gx = dvx - vx0, gy = dvy - vy0, gz = dvz - vz0;  // change over the period
@@ -187,6 +200,19 @@ std::int64_t AveragedIntegrator::advance(Simulation& sim, std::int64_t max_ticks
   return periods;
 }
 
+// The deviation path of particle i off its chord at the fraction f of a period (linear between
+// the sub-step ends; zero at the period's ends).
+Vec3 AveragedIntegrator::path_offset(std::size_t i, double f) const {
+  const std::size_t nq = static_cast<std::size_t>(params_.phase_points);
+  const double u = std::clamp(f, 0.0, 1.0) * static_cast<double>(nq);
+  const auto q = std::min(static_cast<std::size_t>(u), nq - 1);
+  const double w = u - static_cast<double>(q);
+  const double* b = &path_[(i * nq + q) * 3];
+  const Vec3 end{b[0], b[1], b[2]};
+  const Vec3 begin = q == 0 ? Vec3{} : Vec3{b[-3], b[-2], b[-1]};
+  return begin + w * (end - begin);
+}
+
 std::vector<ContactPair> AveragedIntegrator::contacts(const Simulation& sim, double* first_contact_s) {
   PhaseTimer timer(const_cast<Simulation&>(sim).mutable_phase_times(), PhaseTimes::contacts);
   const Particles& p = sim.particles();
@@ -204,7 +230,8 @@ std::vector<ContactPair> AveragedIntegrator::contacts(const Simulation& sim, dou
                       Vec3{p.x[j] - st.x[j], p.y[j] - st.y[j], p.z[j] - st.z[j]};
     const Vec3 d1 = d0 + move;
     const PeriodicState &si = *state_of_[i], &sj = *state_of_[j];
-    const double contact = p.radius[i] + p.radius[j], swing = si.excursion + sj.excursion;
+    const double contact = p.radius[i] + p.radius[j];
+    const double swing = si.excursion + sj.excursion + path_max_[i] + path_max_[j];
     // Next step: the relative drift may close at most gap_fraction of the surface gap.
     const double drift = norm(move) / periods_;  // per period [m]
     const double gap = norm(d1) - contact - swing;
@@ -219,7 +246,8 @@ std::vector<ContactPair> AveragedIntegrator::contacts(const Simulation& sim, dou
         si.displacement(tau, xi, zi);
         sj.displacement(tau, xj, zj);
         const double f = (m + static_cast<double>(k) / samples) / periods_;
-        const Vec3 cur = d0 + f * move + Vec3{xi - xj, 0.0, zi - zj};
+        const Vec3 cur = d0 + f * move + Vec3{xi - xj, 0.0, zi - zj} + path_offset(i, tau / period) -
+                         path_offset(j, tau / period);
         if (swept_contact(prev, cur, contact)) {
           touching.push_back({std::min(i, j), std::max(i, j)});
           first = std::min(first, t_start + m * period + tau);

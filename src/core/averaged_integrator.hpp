@@ -64,7 +64,11 @@ class AveragedIntegrator final : public Integrator {
   // wake of j uses the slip u_ac - v_j with all of v_j, as in the resolved schemes.
   std::vector<double> wobble_, wobble_next_;
   std::vector<std::int64_t> wobble_ids_;
+  // This step's deviation path within its last period, per (particle, sub-step end): position
+  // less the straight chord of the period [m] (3 values); the contact search adds it.
+  std::vector<double> path_, path_max_;  // path_max_: largest |offset| per particle [m]
   void align_wobble(const Particles& p);
+  Vec3 path_offset(std::size_t i, double period_fraction) const;
   Particles phase_;                      // the particles at one phase point
   std::vector<double> slip_x_, slip_y_, slip_z_;
 };
