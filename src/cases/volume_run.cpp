@@ -108,7 +108,9 @@ int drive(VolumeRun& run, const VolumeRunOptions& opt) {
     sim.step();
     const std::int64_t step = sim.counters().steps;
     progress.update(step, sim.time(), sim.particles().size(), n0);
-    if (step == opt.interrupt_at_step) g_signal = SIGINT;
+    // Averaged steps cover several ticks: the interruption is due when a step reaches or passes it.
+    if (opt.interrupt_at_step >= 0 && step >= opt.interrupt_at_step && step - sim.last_step_ticks() < opt.interrupt_at_step)
+      g_signal = SIGINT;
     if (g_signal != 0) {
       const int sig = g_signal;
       progress.finish();

@@ -64,3 +64,25 @@ TEST(Table1, PrescribedEntrainmentBracketsThePaperAtLowFrequency) {
     EXPECT_GT(prescribed[k].t_agg_s * 1e3, paper[k]) << "row " << k + 1;
   }
 }
+
+// The period-averaged integrator against the resolved exponential scheme (n = 250), both
+// tangential conventions: every row where the pair meets within 5 %, the mean within 3 %, and the
+// same rows meet (docs/averaged.md).
+TEST(Table1, AveragedSchemeWithinFivePercentOfResolved) {
+  for (const char* convention : {"wake.tangential=paper", "wake.tangential=oseen"}) {
+    const auto resolved = run_all({convention});
+    const auto averaged = run_all({convention, "integrator.scheme=averaged"});
+    double sum = 0.0;
+    int met = 0;
+    for (std::size_t k = 0; k < resolved.size(); ++k) {
+      ASSERT_EQ(averaged[k].agglomerated, resolved[k].agglomerated) << convention << " row " << k + 1;
+      if (!resolved[k].agglomerated) continue;
+      const double dev = (averaged[k].t_agg_s - resolved[k].t_agg_s) / resolved[k].t_agg_s;
+      EXPECT_LT(std::abs(dev), 0.05) << convention << " row " << k + 1;
+      sum += dev;
+      ++met;
+    }
+    ASSERT_GT(met, 0);
+    EXPECT_LT(std::abs(sum / met), 0.03) << convention;
+  }
+}

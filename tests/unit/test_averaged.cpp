@@ -1,0 +1,135 @@
+// The period-averaged integrator (docs/averaged.md): lone-particle periodic states, the drift of
+// a lone particle, and, for volumes, thread-count independence and resume.
+#include <gtest/gtest.h>
+
+#include <omp.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "cases/pair.hpp"
+#include "cases/volume.hpp"
+#include "cases/volume_run.hpp"
+#include "core/averaged_integrator.hpp"
+#include "helpers.hpp"
+#include "io/checkpoint.hpp"
+#include "io/config.hpp"
+
+using namespace sonodem;
+using namespace sonodem::test;
+
+namespace {
+const std::string kPairs = SONODEM_SOURCE_DIR "/examples/gonzalez2003/pairs.toml";
+const std::string kFlyash = SONODEM_SOURCE_DIR "/examples/flyash/145dB_333_a720.toml";
+
+PhysicsSet with_gravity(PhysicsSet ps) {
+  ps.body = {true, true, 9.81};
+  ps.effects.push_back(std::make_unique<BodyForces>(ps.body, ps.gas));
+  return ps;
+}
+}  // namespace
+
+TEST(PeriodicState, StokesIsTheAnalyticLoneParticle) {
+  const PhysicsSet ps = with_gravity(bare_physics(1000.0, 0.44, DragLaw::stokes));
+  PeriodicStates states(ps);
+  const PeriodicState& s = states.get(4e-6, 2400.0);
+  const double tau = relaxation_time(4e-6, 2400.0, ps.gas);
+  for (double t : {0.0, 1.3e-4, 5.1e-4, 9.9e-4}) {
+    double vx, vz;
+    s.velocity(t, vx, vz);
+    EXPECT_NEAR(vx, ps.field.lone_particle_velocity(t, tau), 1e-12);
+    EXPECT_NEAR(vz, -settling_speed(4e-6, 2400.0, ps.gas, 9.81), 1e-15);
+  }
+  double xx, xz;
+  s.displacement(1e-3, xx, xz);  // one whole period: back where it started
+  EXPECT_NEAR(xx, 0.0, 1e-15);
+}
+
+TEST(PeriodicState, OseenStateIsPeriodicUnderTheResolvedScheme) {
+  // A lone particle started on the computed Oseen state stays on it under the resolved scheme at
+  // a fine step (MODEL.md 4): the state is the nonlinear periodic solution, not the Stokes one.
+  const PhysicsSet ps = with_gravity(bare_physics(700.0, 0.44, DragLaw::oseen));
+  PeriodicStates states(ps);
+  const PeriodicState& s = states.get(4e-6, 2400.0);
+  double vx0, vz0;
+  s.velocity(0.0, vx0, vz0);
+  Simulation sim = one_particle(with_gravity(bare_physics(700.0, 0.44, DragLaw::oseen)), 4e-6, 2400.0, {vx0, 0.0, vz0},
+                                IntegratorKind::exponential, 4000);
+  const double period = 1.0 / 700.0;
+  sim.run_until(3.25 * period);
+  double vx, vz;
+  s.velocity(0.25 * period, vx, vz);
+  EXPECT_NEAR(sim.particles().vx[0], vx, 2e-4 * 0.44);
+  // The Stokes state differs by far more than that at this phase.
+  const double stokes = ps.field.lone_particle_velocity(0.25 * period, relaxation_time(4e-6, 2400.0, ps.gas));
+  EXPECT_GT(std::abs(stokes - vx), 5 * 2e-4 * 0.44);
+  double xx, xz;
+  s.displacement(period, xx, xz);
+  EXPECT_NEAR(xx, 0.0, 1e-12);
+  EXPECT_NEAR(xz, 0.0, 1e-12);
+}
+
+TEST(Averaged, LoneParticleDriftsWithTheSettlingOfItsState) {
+  CaseDef def = load_case(kPairs, {"integrator.scheme=averaged", "pair.separation=0.01", "wake.enabled=false",
+                                   "drag.law=stokes", "run.t_end=0.02"});
+  Simulation sim = make_pair_simulation(def);
+  const double z0 = sim.particles().z[0];
+  sim.run_until(0.02);
+  EXPECT_NEAR(sim.time(), 0.02, 1e-12);
+  const double v_settle = settling_speed(4e-6, 2400.0, sim.physics().gas, 9.81);
+  EXPECT_NEAR(sim.particles().z[0] - z0, -v_settle * 0.02, 1e-6 * v_settle * 0.02);
+  EXPECT_NEAR(sim.particles().x[0], 0.0, 1e-15);
+  // Far apart and without a wake, nothing limits the step but max_periods.
+  EXPECT_EQ(static_cast<const AveragedIntegrator&>(sim.integrator()).next_periods(), def.integrator.max_periods);
+}
+
+TEST(Averaged, PairMeetsAtTheResolvedTimeAndStepsWholePeriods) {
+  const auto resolved = run_pair(load_case(kPairs, {}));
+  const auto averaged = run_pair(load_case(kPairs, {"integrator.scheme=averaged"}));
+  ASSERT_TRUE(averaged.agglomerated);
+  EXPECT_NEAR(averaged.t_agg_s, resolved.t_agg_s, 0.05 * resolved.t_agg_s);
+  EXPECT_LT(averaged.steps * 100, resolved.steps);  // ticks are periods here, steps of dt there
+}
+
+namespace {
+CaseDef dense_averaged(double t_end) {
+  return load_case(kFlyash, {"volume.count=400", "volume.concentration=1e14", "wake.cutoff_factor=150",
+                             "integrator.scheme=averaged", "run.t_end=" + std::to_string(t_end)});
+}
+}  // namespace
+
+TEST(Averaged, VolumeStateIndependentOfThreadCount) {
+  const CaseDef def = dense_averaged(0.005);
+  std::uint64_t hash[2];
+  std::int64_t merges[2];
+  for (int k = 0; k < 2; ++k) {
+    omp_set_num_threads(k + 1);
+    Simulation sim = make_volume_simulation(def);
+    sim.run_until(def.t_end());
+    hash[k] = state_hash(sim);
+    merges[k] = sim.counters().merges;
+  }
+  omp_set_num_threads(2);
+  EXPECT_GT(merges[0], 0);
+  EXPECT_EQ(merges[0], merges[1]);
+  EXPECT_EQ(hash[0], hash[1]);
+}
+
+TEST(Averaged, VolumeResumeEqualsUninterrupted) {
+  const CaseDef def = dense_averaged(0.008);
+  const std::filesystem::path base = std::filesystem::temp_directory_path() / "sonodem_test_resume_averaged";
+  std::filesystem::remove_all(base);
+  ASSERT_EQ(run_volume(def, {base / "full", true, -1}), 0);
+  ASSERT_EQ(run_volume(def, {base / "cut", true, 3}), 130);
+  ASSERT_EQ(resume_volume(def, {base / "cut", true, 7}), 130);
+  ASSERT_EQ(resume_volume(def, {base / "cut", true, -1}), 0);
+  auto text = [](const std::filesystem::path& f) {
+    std::ifstream in(f, std::ios::binary);
+    std::ostringstream s;
+    s << in.rdbuf();
+    return s.str();
+  };
+  for (const char* f : {"timeseries.csv", "size_distribution.csv", "checkpoint.bin"})
+    EXPECT_EQ(text(base / "full" / f), text(base / "cut" / f)) << f;
+}
