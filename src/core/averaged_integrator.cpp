@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <unordered_map>
 
 #include "core/serialize.hpp"
 #include "core/simulation.hpp"
@@ -16,25 +15,7 @@ namespace {
 constexpr std::size_t kPerPhase = 11;
 constexpr std::size_t kParallelThreshold = 256;
 constexpr char kStateTag[8] = "AVG-01";  // the integrator's block in a checkpoint
-constexpr std::size_t kWobble = 3;
 }  // namespace
-
-// Brings the previous step's oscillating deviation into the current particle order (rebuilds of
-// the neighbour list reorder the particles, merges remove some); zero where it is unknown.
-void AveragedIntegrator::align_wobble(const Particles& p) {
-  const std::size_t n = p.size(), nq = static_cast<std::size_t>(params_.phase_points), w = nq * kWobble;
-  if (wobble_ids_ == p.id && wobble_.size() == n * w) return;
-  std::unordered_map<std::int64_t, std::size_t> old;
-  for (std::size_t k = 0; k < wobble_ids_.size(); ++k) old.emplace(wobble_ids_[k], k);
-  std::vector<double> aligned(n * w, 0.0);
-  for (std::size_t i = 0; i < n; ++i) {
-    const auto it = old.find(p.id[i]);
-    if (it != old.end() && wobble_.size() >= (it->second + 1) * w)
-      std::copy_n(wobble_.begin() + static_cast<std::ptrdiff_t>(it->second * w), w, aligned.begin() + static_cast<std::ptrdiff_t>(i * w));
-  }
-  wobble_ = std::move(aligned);
-  wobble_ids_ = p.id;
-}
 
 AveragedIntegrator::AveragedIntegrator(const AveragedParams& params, const PhysicsSet& physics)
     : params_(params), states_(physics) {}
@@ -62,7 +43,6 @@ void AveragedIntegrator::evaluate_phases(Simulation& sim, int periods) {
   const double period = sim.dt(), t0 = sim.time();
   const double qf = ps.entrainment.frame_factor(), target = ps.entrainment.target_factor();
   phase_ = p;
-  align_wobble(p);
   slip_x_.resize(n); slip_y_.resize(n); slip_z_.resize(n);
   per_phase_.resize(n * nq * kPerPhase);
   EffectSums sums;
@@ -75,12 +55,11 @@ void AveragedIntegrator::evaluate_phases(Simulation& sim, int periods) {
       double vx, vz, xx, xz;
       s.velocity(tq, vx, vz);
       s.displacement(tq, xx, xz);
-      const double* o = &wobble_[(i * nq + q) * kWobble];
-      // Positions on the straight drift; velocities with the oscillating part of the deviation.
+      // On the straight drift of the middle period of the step.
       phase_.x[i] = p.x[i] + xx + (s.mean_x() + dvx_[i]) * drift_t;
       phase_.y[i] = p.y[i] + dvy_[i] * drift_t;
       phase_.z[i] = p.z[i] + xz + (s.mean_z() + dvz_[i]) * drift_t;
-      phase_.vx[i] = vx + dvx_[i] + o[0]; phase_.vy[i] = dvy_[i] + o[1]; phase_.vz[i] = vz + dvz_[i] + o[2];
+      phase_.vx[i] = vx + dvx_[i]; phase_.vy[i] = dvy_[i]; phase_.vz[i] = vz + dvz_[i];
       slip_x_[i] = (1.0 - qf) * u - phase_.vx[i];
       slip_y_[i] = -phase_.vy[i];
       slip_z_[i] = -phase_.vz[i];
@@ -111,7 +90,6 @@ void AveragedIntegrator::integrate(Simulation& sim, int periods) {
   const Drag& drag = sim.physics().drag;
   const std::size_t n = p.size(), nq = static_cast<std::size_t>(params_.phase_points);
   const double period = sim.dt(), h = period / static_cast<double>(nq);
-  wobble_next_.assign(n * nq * kWobble, 0.0);
   path_.assign(n * nq * 3, 0.0);
   path_max_.assign(n, 0.0);
   auto one = [&](std::size_t i) {
@@ -119,7 +97,7 @@ void AveragedIntegrator::integrate(Simulation& sim, int periods) {
     const double radius = p.radius[i], inv_mass = 1.0 / p.mass(i);
     double dvx = dvx_[i], dvy = dvy_[i], dvz = dvz_[i], ox = 0.0, oy = 0.0, oz = 0.0;
     for (int m = 0; m < periods; ++m) {
-      const double vx0 = dvx, vy0 = dvy, vz0 = dvz, px0 = ox, py0 = oy, pz0 = oz;  // at the period start
+      const double px0 = ox, py0 = oy, pz0 = oz;  // displacement at the period start
       for (std::size_t q = 0; q < nq; ++q) {
         const double* r = &per_phase_[(i * nq + q) * kPerPhase];
         const double sx = r[6] + r[0] - dvx, sy = r[1] - dvy, sz = r[7] + r[2] - dvz;
@@ -128,14 +106,6 @@ void AveragedIntegrator::integrate(Simulation& sim, int periods) {
         // dv relaxes at rate beta toward w + (1 - C0/C) g0 + F/C (docs/averaged.md 3).
         const double vix = r[0] + ratio * r[8] + r[3] / c, viy = r[1] + r[4] / c, viz = r[2] + ratio * r[9] + r[5] / c;
         const double one_minus_e = -std::expm1(-b * h), lag = one_minus_e / b;
-        if (m == periods - 1) {
-          // The deviation at the phase point (mid sub-step), relative to the period start; the
-          // trend over the period is taken out below.
-          const double half_e = std::exp(-0.5 * b * h);
-          double* o = &wobble_next_[(i * nq + q) * kWobble];
-          o[0] = vix + (dvx - vix) * half_e - vx0; o[1] = viy + (dvy - viy) * half_e - vy0;
-          o[2] = viz + (dvz - viz) * half_e - vz0;
-        }
         ox += vix * h + (dvx - vix) * lag; oy += viy * h + (dvy - viy) * lag; oz += viz * h + (dvz - viz) * lag;
         dvx = vix + (dvx - vix) * (1.0 - one_minus_e);
         dvy = viy + (dvy - viy) * (1.0 - one_minus_e);
@@ -153,14 +123,6 @@ void AveragedIntegrator::integrate(Simulation& sim, int periods) {
           c[0] -= cx * f; c[1] -= cy * f; c[2] -= cz * f;
           path_max_[i] = std::max(path_max_[i], std::sqrt(c[0] * c[0] + c[1] * c[1] + c[2] * c[2]));
         }
-        // Only the oscillation is fed back: less the linear trend of the period (a transient or
-        // an accelerating approach), which the next step's start velocity carries already.
-        const double gx = dvx - vx0, gy = dvy - vy0, gz = dvz - vz0;  // change over the period
-        for (std::size_t q = 0; q < nq; ++q) {
-          const double f = (q + 0.5) * h / period;
-          double* o = &wobble_next_[(i * nq + q) * kWobble];
-          o[0] -= gx * f; o[1] -= gy * f; o[2] -= gz * f;
-        }
       }
     }
     double vx0, vz0;
@@ -175,10 +137,6 @@ void AveragedIntegrator::integrate(Simulation& sim, int periods) {
   } else {
     for (std::size_t i = 0; i < n; ++i) one(i);
   }
-  // The first step carries the start-up transient toward the Oseen state: nothing to feed back.
-  if (steps_ == 0) std::fill(wobble_next_.begin(), wobble_next_.end(), 0.0);
-  wobble_.swap(wobble_next_);
-  wobble_ids_ = p.id;
 }
 
 std::int64_t AveragedIntegrator::advance(Simulation& sim, std::int64_t max_ticks) {
@@ -288,8 +246,6 @@ void AveragedIntegrator::save(std::ostream& out) const {
   out.write(kStateTag, sizeof kStateTag);
   write_value(out, next_periods_);
   write_value(out, steps_);
-  write_vector(out, wobble_);
-  write_vector(out, wobble_ids_);
 }
 
 void AveragedIntegrator::load(std::istream& in) {
@@ -298,8 +254,6 @@ void AveragedIntegrator::load(std::istream& in) {
     throw std::runtime_error("checkpoint: the averaged integrator's state is missing");
   read_value(in, next_periods_);
   read_value(in, steps_);
-  read_vector(in, wobble_);
-  read_vector(in, wobble_ids_);
 }
 
 }  // namespace sonodem

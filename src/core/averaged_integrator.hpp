@@ -59,15 +59,9 @@ class AveragedIntegrator final : public Integrator {
   std::vector<const PeriodicState*> state_of_;
   std::vector<double> dvx_, dvy_, dvz_;  // deviation at the start of the step [m/s]
   std::vector<double> per_phase_;        // kPerPhase values per (particle, phase point)
-  // The oscillating part of the deviation velocity within the last period of the previous step,
-  // per (particle, phase point) (3 values), and the ids of the particles they belong to: the
-  // wake of j uses the slip u_ac - v_j with all of v_j, as in the resolved schemes.
-  std::vector<double> wobble_, wobble_next_;
-  std::vector<std::int64_t> wobble_ids_;
   // This step's deviation path within its last period, per (particle, sub-step end): position
   // less the straight chord of the period [m] (3 values); the contact search adds it.
   std::vector<double> path_, path_max_;  // path_max_: largest |offset| per particle [m]
-  void align_wobble(const Particles& p);
   Vec3 path_offset(std::size_t i, double period_fraction) const;
   Particles phase_;                      // the particles at one phase point
   std::vector<double> slip_x_, slip_y_, slip_z_;
