@@ -242,18 +242,22 @@ std::vector<ContactPair> AveragedIntegrator::contacts(const Simulation& sim, dou
   return touching;
 }
 
-void AveragedIntegrator::save(std::ostream& out) const {
+void AveragedIntegrator::save(std::ostream& out, const Simulation& sim) const {
   out.write(kStateTag, sizeof kStateTag);
   write_value(out, next_periods_);
   write_value(out, steps_);
+  write_value(out, sim.neighbour_strategy().built_margin());
 }
 
-void AveragedIntegrator::load(std::istream& in) {
+void AveragedIntegrator::load(std::istream& in, Simulation& sim) {
   char tag[sizeof kStateTag];
   if (!in.read(tag, sizeof tag) || !std::equal(tag, tag + sizeof tag, kStateTag))
     throw std::runtime_error("checkpoint: the averaged integrator's state is missing");
   read_value(in, next_periods_);
   read_value(in, steps_);
+  double margin = 0.0;
+  read_value(in, margin);
+  sim.neighbour_strategy().restore_built_margin(margin);
 }
 
 }  // namespace sonodem

@@ -36,8 +36,8 @@ class AveragedIntegrator final : public Integrator {
   std::string_view name() const override { return "averaged"; }
   std::int64_t advance(Simulation& sim, std::int64_t max_ticks) override;
   std::vector<ContactPair> contacts(const Simulation& sim, double* first_contact_s) override;
-  void save(std::ostream& out) const override;
-  void load(std::istream& in) override;
+  void save(std::ostream& out, const Simulation& sim) const override;
+  void load(std::istream& in, Simulation& sim) override;
 
   const AveragedParams& params() const { return params_; }
   std::int64_t steps() const { return steps_; }

@@ -30,9 +30,10 @@ class Integrator {
   // Pairs that touched during the last advance, sorted by (i, j), and the time of the first
   // contact [s] in *first_contact_s.
   virtual std::vector<ContactPair> contacts(const Simulation& sim, double* first_contact_s) = 0;
-  // The integrator's own state, for checkpoints (nothing for the resolved schemes).
-  virtual void save(std::ostream&) const {}
-  virtual void load(std::istream&) {}
+  // The integrator's own state, for checkpoints (nothing for the resolved schemes); load runs
+  // after the rest of the simulation is restored.
+  virtual void save(std::ostream&, const Simulation&) const {}
+  virtual void load(std::istream&, Simulation&) {}
 };
 
 // "exponential" and "verlet": every acoustic period resolved in steps of dt.

@@ -32,6 +32,9 @@ class NeighbourStrategy {
   // Motion between the checks that the positions do not show [m] (the averaged integrator's
   // relative oscillation within a period); lists built with a skin keep room for it.
   virtual void set_motion_margin(double) {}
+  // The margin the current list was built with (checkpoints of the averaged integrator).
+  virtual double built_margin() const { return 0.0; }
+  virtual void restore_built_margin(double) {}
 };
 
 // Every pair, rebuilt when the particle count changes: for open boxes and few particles.
@@ -122,6 +125,7 @@ class Simulation {
   // (brings the neighbour list up to date first).
   void evaluate(double t_field_s);
   NeighbourStrategy& neighbour_strategy() { return *strategy_; }
+  const NeighbourStrategy& neighbour_strategy() const { return *strategy_; }
   NeighbourList& mutable_neighbour_list() { return neighbours_; }
   Integrator& integrator() { return *integrator_; }
   const Integrator& integrator() const { return *integrator_; }

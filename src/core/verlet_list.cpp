@@ -81,8 +81,12 @@ void VerletCellStrategy::build(Particles& p, const Box& box, NeighbourList& list
   const double L = box.edge;
   for (std::size_t i = 0; i < n; ++i) p.set_position(i, box.wrap(p.position(i)));
   const double r_max = n ? *std::max_element(p.radius.begin(), p.radius.end()) : 0.0;
-  const double wake_r = params_.cutoff_m > 0.0 ? params_.cutoff_m + params_.skin_m : 0.0;
-  const double search_r = std::max(wake_r, 2.0 * r_max + params_.skin_m);
+  // The motion margin widens the reach: the averaged integrator's relative oscillation within a
+  // period is not seen by the rebuild test (zero for the resolved schemes).
+  built_margin_m_ = margin_m_;
+  const double reach = params_.skin_m + margin_m_;
+  const double wake_r = params_.cutoff_m > 0.0 ? params_.cutoff_m + reach : 0.0;
+  const double search_r = std::max(wake_r, 2.0 * r_max + reach);
 
   // Cells about half the search radius wide, and not more cells than particles.
   Grid g;
@@ -115,7 +119,7 @@ void VerletCellStrategy::build(Particles& p, const Box& box, NeighbourList& list
   for (int t = 0; t < threads; ++t) {
     const std::size_t i0 = n * static_cast<std::size_t>(t) / threads, i1 = n * static_cast<std::size_t>(t + 1) / threads;
     block_contacts_[t].clear();
-    build_rows(p, box, g, wake_r, search_r, params_.skin_m, i0, i1, blocks_[t], block_contacts_[t]);
+    build_rows(p, box, g, wake_r, search_r, reach, i0, i1, blocks_[t], block_contacts_[t]);
   }
   list.clear();
   contacts_.clear();
@@ -149,7 +153,7 @@ bool VerletCellStrategy::needs_rebuild(const Particles& p) const {
   // Any pair's separation changed by at most top1 + top2; contact distances grew by at most
   // 2 growth. 5 % of the skin is kept for the motion during the coming step (far more than
   // one step moves at 250 steps per period).
-  return top1 + top2 + 2.0 * growth + margin_m_ > 0.95 * params_.skin_m;
+  return top1 + top2 + 2.0 * growth > 0.95 * params_.skin_m || margin_m_ > built_margin_m_;
 }
 
 bool VerletCellStrategy::update(Particles& p, const Box& box, NeighbourList& list) {

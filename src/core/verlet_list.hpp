@@ -27,6 +27,8 @@ class VerletCellStrategy final : public NeighbourStrategy {
   void after_merge(Particles& p, const Box& box, NeighbourList& list, const MergeMap& map) override;
   const std::vector<ContactPair>* contact_candidates() const override { return &contacts_; }
   void set_motion_margin(double margin_m) override { margin_m_ = margin_m; }
+  double built_margin() const override { return built_margin_m_; }
+  void restore_built_margin(double m) override { built_margin_m_ = margin_m_ = m; }
 
   const VerletParams& params() const { return params_; }
   // Builds unconditionally (also used by tests against the brute-force list).
@@ -39,7 +41,8 @@ class VerletCellStrategy final : public NeighbourStrategy {
   bool needs_rebuild(const Particles& p) const;
 
   VerletParams params_;
-  double margin_m_ = 0.0;  // see set_motion_margin [m]
+  double margin_m_ = 0.0;        // see set_motion_margin [m]
+  double built_margin_m_ = 0.0;  // the margin the list was built with [m]
   bool built_ = false;
   std::vector<double> ref_x_, ref_y_, ref_z_;  // positions at the last build [m]
   std::vector<double> ref_r_;                  // radii at the last build [m]

@@ -62,7 +62,7 @@ void write_checkpoint(const fs::path& file, const Simulation& sim, const VerletC
   strategy.save(out);
   outputs.save(out);
   // The integrator's own block, last (empty for the resolved schemes).
-  sim.integrator().save(out);
+  sim.integrator().save(out, sim);
   write_file_atomically(file, out.str());
 }
 
@@ -83,7 +83,7 @@ void read_checkpoint(const fs::path& file, Simulation& sim, VerletCellStrategy& 
   sim.mutable_neighbour_list().load(in);
   strategy.load(in);
   outputs.load(in);
-  sim.integrator().load(in);
+  sim.integrator().load(in, sim);
 }
 
 std::uint64_t state_hash(const Simulation& sim) {

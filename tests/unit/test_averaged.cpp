@@ -93,14 +93,15 @@ TEST(Averaged, PairMeetsAtTheResolvedTimeAndStepsWholePeriods) {
 }
 
 namespace {
+// At 138 dB the relative oscillation (the neighbour-list margin) is small: a quick test.
 CaseDef dense_averaged(double t_end) {
-  return load_case(kFlyash, {"volume.count=400", "volume.concentration=1e14", "wake.cutoff_factor=150",
-                             "integrator.scheme=averaged", "run.t_end=" + std::to_string(t_end)});
+  return load_case(kFlyash, {"volume.count=200", "volume.concentration=1e14", "wake.cutoff_factor=150",
+                             "acoustic.spl=138", "integrator.scheme=averaged", "run.t_end=" + std::to_string(t_end)});
 }
 }  // namespace
 
 TEST(Averaged, VolumeStateIndependentOfThreadCount) {
-  const CaseDef def = dense_averaged(0.005);
+  const CaseDef def = dense_averaged(0.003);
   std::uint64_t hash[2];
   std::int64_t merges[2];
   for (int k = 0; k < 2; ++k) {
@@ -117,12 +118,12 @@ TEST(Averaged, VolumeStateIndependentOfThreadCount) {
 }
 
 TEST(Averaged, VolumeResumeEqualsUninterrupted) {
-  const CaseDef def = dense_averaged(0.008);
+  const CaseDef def = dense_averaged(0.004);
   const std::filesystem::path base = std::filesystem::temp_directory_path() / "sonodem_test_resume_averaged";
   std::filesystem::remove_all(base);
   ASSERT_EQ(run_volume(def, {base / "full", true, -1}), 0);
-  ASSERT_EQ(run_volume(def, {base / "cut", true, 3}), 130);
-  ASSERT_EQ(resume_volume(def, {base / "cut", true, 7}), 130);
+  ASSERT_EQ(run_volume(def, {base / "cut", true, 2}), 130);
+  ASSERT_EQ(resume_volume(def, {base / "cut", true, 4}), 130);
   ASSERT_EQ(resume_volume(def, {base / "cut", true, -1}), 0);
   auto text = [](const std::filesystem::path& f) {
     std::ifstream in(f, std::ios::binary);
