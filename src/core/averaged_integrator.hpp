@@ -25,7 +25,7 @@ namespace sonodem {
 struct AveragedParams {
   int phase_points = 16;         // Q: effect evaluations per step
   int max_periods = 64;          // periods per step at most
-  double gap_fraction = 0.1;     // relative drift per step <= this fraction of the smallest surface gap
+  double gap_fraction = 0.05;    // relative drift per step <= this fraction of the smallest surface gap
   double max_step_drift_m = 0.0; // any particle's drift per step at most [m] (Verlet skin); 0 = none
   int contact_samples = 256;     // relative positions per period in the contact search
 };
