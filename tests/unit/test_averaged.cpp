@@ -4,6 +4,8 @@
 
 #include <omp.h>
 
+#include <unistd.h>
+
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -119,7 +121,9 @@ TEST(Averaged, VolumeStateIndependentOfThreadCount) {
 
 TEST(Averaged, VolumeResumeEqualsUninterrupted) {
   const CaseDef def = dense_averaged(0.004);
-  const std::filesystem::path base = std::filesystem::temp_directory_path() / "sonodem_test_resume_averaged";
+  // One directory per process: /tmp is shared with other checkouts' test runs.
+  const std::filesystem::path base =
+      std::filesystem::temp_directory_path() / ("sonodem_test_resume_averaged_" + std::to_string(::getpid()));
   std::filesystem::remove_all(base);
   ASSERT_EQ(run_volume(def, {base / "full", true, -1}), 0);
   ASSERT_EQ(run_volume(def, {base / "cut", true, 2}), 130);
@@ -133,4 +137,5 @@ TEST(Averaged, VolumeResumeEqualsUninterrupted) {
   };
   for (const char* f : {"timeseries.csv", "size_distribution.csv", "checkpoint.bin"})
     EXPECT_EQ(text(base / "full" / f), text(base / "cut" / f)) << f;
+  std::filesystem::remove_all(base);
 }
