@@ -1,6 +1,6 @@
 # The two entry points of the README: `make run` (main job) and `make test` (whole suite);
 # `make python` installs the sonodem Python package for Debian's /usr/bin/python3.
-.PHONY: deps build run test bench python python-uninstall validate-streaming clean
+.PHONY: deps build run test bench python python-uninstall validate-streaming validate-averaged clean
 
 deps:
 	@./scripts/install-deps.sh
@@ -31,6 +31,12 @@ validate-streaming: build
 
 bench: build
 	./build/bench/sonodem_bench
+
+# The averaged scheme against the resolved one: Table 1 in both conventions (the test), then the
+# 333-particle volume side by side (minutes).
+validate-averaged: build
+	./build/tests/sonodem_validation --gtest_filter='Table1.AveragedSchemeWithinFivePercentOfResolved'
+	./bench/averaged_vs_resolved.sh build/sonodem 0.2 paper
 
 clean:
 	rm -rf build build-debug out

@@ -46,6 +46,7 @@ VolumeRun::VolumeRun(const CaseDef& d, fs::path out)
     : def_(d), dir_(std::move(out)), case_text_(resolved_case_toml(d)), sim_(make_volume_simulation(d)),
       total_steps_(static_cast<std::int64_t>(std::ceil(d.t_end() / sim_.dt() - 1e-9))),
       last_checkpoint_(std::chrono::steady_clock::now()) {
+  sim_.set_tick_limit(total_steps_);
   const auto& r = sim_.particles().radius;
   outputs_ = std::make_unique<VolumeOutputs>(def_, dir_, sim_.dt(), total_steps_, sim_.particles().size(),
                                              *std::min_element(r.begin(), r.end()), *std::max_element(r.begin(), r.end()));
@@ -128,7 +129,9 @@ int drive(VolumeRun& run, const VolumeRunOptions& opt) {
     run.step();
     const std::int64_t step = sim.counters().steps;
     progress.update(step, sim.time(), sim.particles().size(), n0);
-    if (step == opt.interrupt_at_step) g_signal = SIGINT;
+    // Averaged steps cover several ticks: the interruption is due when a step reaches or passes it.
+    if (opt.interrupt_at_step >= 0 && step >= opt.interrupt_at_step && step - sim.last_step_ticks() < opt.interrupt_at_step)
+      g_signal = SIGINT;
     if (g_signal != 0) {
       const int sig = g_signal;
       progress.finish();
