@@ -38,6 +38,7 @@ add_library(sonodem_core
   src/core/simulation.cpp
   src/io/csv.cpp
   src/io/case_def.cpp
+  src/io/case_limits.cpp
   src/io/volume_outputs.cpp
   src/io/checkpoint.cpp
   src/io/run_info.cpp

@@ -9,6 +9,7 @@ add_executable(sonodem_unit
   unit/test_contact.cpp
   unit/test_integrators.cpp
   unit/test_config.cpp
+  unit/test_input_limits.cpp
   unit/test_stats.cpp
   unit/test_volume.cpp
 )

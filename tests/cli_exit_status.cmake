@@ -3,7 +3,7 @@ execute_process(COMMAND ${PROG} run ${CASE} --set acoustic.frequency=-5 RESULT_V
 if(NOT rc EQUAL 2)
   message(FATAL_ERROR "expected exit status 2, got ${rc}")
 endif()
-if(NOT err MATCHES "acoustic.frequency = -5 is out of range: accepted \\(0, 1e\\+07\\] \\(Hz\\)")
+if(NOT err MATCHES "acoustic.frequency = -5 is out of range: accepted \\[0.001, 1e\\+07\\] \\(Hz\\)")
   message(FATAL_ERROR "unexpected message: ${err}")
 endif()
 execute_process(COMMAND ${PROG} run ${CASE} --set acoustic.spl=136 RESULT_VARIABLE rc ERROR_VARIABLE err)

@@ -34,20 +34,31 @@ std::vector<CaseDef> pair_cases_from_table(const CaseDef& base, const CsvTable& 
   for (std::size_t r = 0; r < table.rows.size(); ++r) {
     CaseDef def = base;
     const std::string where = fmt::format("{}: data row {}", source, r + 1);
+    std::string columns;  // the columns this row sets, for a cross-key error
     for (std::size_t c = 0; c < index.size(); ++c) {
       if (index[c] < 0) continue;
       const std::string& text = table.rows[r][static_cast<std::size_t>(index[c])];
       if (text.empty() && !kColumns[c].required) continue;
+      const char* col = kColumns[c].column;
       double v = 0.0;
-      const auto res = std::from_chars(text.data(), text.data() + text.size(), v);
-      if (res.ec != std::errc() || res.ptr != text.data() + text.size())
-        throw ConfigError(fmt::format("{}: column {} = '{}' is not a number", where, kColumns[c].column, text));
+      const char *b = text.data(), *e = text.data() + text.size();
+      if (!text.empty() && text.front() == '+') ++b;
+      const auto res = std::from_chars(b, e, v);
+      if (res.ec == std::errc::result_out_of_range && res.ptr == e)
+        throw ConfigError(fmt::format("{}, column {} = '{}': beyond the range of a double", where, col, text));
+      if (text.empty() || res.ec != std::errc() || res.ptr != e)
+        throw ConfigError(fmt::format("{}, column {} = '{}' is not a number", where, col, text));
       try {
         set_value(def, *find_key(kColumns[c].key), v * kColumns[c].scale);
-        validate(def);
-      } catch (const ConfigError& e) {
-        throw ConfigError(fmt::format("{} (column {}): {}", where, kColumns[c].column, e.what()));
+      } catch (const ConfigError& err) {
+        throw ConfigError(fmt::format("{}, column {} = '{}': {}", where, col, text, err.what()));
       }
+      columns += fmt::format("{}{} = {}", columns.empty() ? "" : ", ", col, text);
+    }
+    try {
+      validate(def);
+    } catch (const ConfigError& err) {
+      throw ConfigError(fmt::format("{} ({}): {}", where, columns, err.what()));
     }
     cases.push_back(std::move(def));
   }

@@ -27,6 +27,25 @@ VolumeGeometry volume_geometry(const CaseDef& def) {
   return g;
 }
 
+void check_volume_geometry(const CaseDef& def, const VolumeGeometry& g) {
+  const auto& v = def.volume;
+  // Neighbour search radius: wake cutoff or contact range of large particles (4 sigma_g), plus skin.
+  const double big_r = v.radius_gm * std::pow(v.sigma_g, 4.0);
+  const double search_m = std::max(g.cutoff_m, 4.0 * big_r) + g.skin_m;
+  const double n = static_cast<double>(v.count);
+  const double entries = n * n * (4.0 / 3.0) * kPi * std::pow(search_m / g.edge_m, 3.0);
+  const std::string what = fmt::format(
+      "the wake cutoff r_c = {:.4g} m (wake.cutoff_factor x volume.radius_gm, or wake.cutoff) plus the Verlet skin "
+      "{:.4g} m (volume.skin; automatic: from acoustic.frequency and the amplitude) is {:.4g} box edges (L = {:.4g} m "
+      "from volume.count and volume.concentration)",
+      g.cutoff_m, g.skin_m, search_m / g.edge_m, g.edge_m);
+  if (search_m > kMaxSearchEdges * g.edge_m)
+    throw ConfigError(fmt::format("{}; accepted at most {:g} box edges", what, kMaxSearchEdges));
+  if (entries > kMaxNeighbourEntries)
+    throw ConfigError(fmt::format("{}: the neighbour list would hold about {:.3g} entries; accepted at most {:.3g}",
+                                  what, entries, kMaxNeighbourEntries));
+}
+
 Particles sample_volume_particles(const CaseDef& def, const PhysicsSet& physics, const VolumeGeometry& geo) {
   const auto& v = def.volume;
   const auto n = static_cast<std::size_t>(v.count);
@@ -42,7 +61,8 @@ Particles sample_volume_particles(const CaseDef& def, const PhysicsSet& physics,
 
   // Rejection of overlaps on a hash grid of cells 2 R_max wide.
   const double cell = 2.0 * r_max;
-  const auto cells = static_cast<std::int64_t>(std::max(1.0, std::floor(geo.edge_m / cell)));
+  // At most 2^20 cells per edge, so that the cell key cannot overflow (coarser cells stay correct).
+  const auto cells = static_cast<std::int64_t>(std::clamp(std::floor(geo.edge_m / cell), 1.0, 1048576.0));
   const double cell_w = geo.edge_m / static_cast<double>(cells);
   auto key = [&](std::int64_t a, std::int64_t b, std::int64_t c) {
     auto w = [&](std::int64_t q) { return ((q % cells) + cells) % cells; };
@@ -83,6 +103,7 @@ Particles sample_volume_particles(const CaseDef& def, const PhysicsSet& physics,
 
 Simulation make_volume_simulation(const CaseDef& def) {
   const VolumeGeometry geo = volume_geometry(def);
+  check_volume_geometry(def, geo);
   PhysicsSet physics = make_physics(def, geo.cutoff_m);
   Particles p = sample_volume_particles(def, physics, geo);
   const auto smallest = std::min_element(p.radius.begin(), p.radius.end());

@@ -14,6 +14,12 @@ struct VolumeGeometry {
 
 VolumeGeometry volume_geometry(const CaseDef& def);
 
+// Refuses a neighbour search wider than kMaxSearchEdges box edges or a neighbour list of more
+// than kMaxNeighbourEntries entries (28 bytes each), naming the keys that set them.
+inline constexpr double kMaxSearchEdges = 20.0;
+inline constexpr double kMaxNeighbourEntries = 3e7;
+void check_volume_geometry(const CaseDef& def, const VolumeGeometry& geo);
+
 // Lognormal radii and uniform non-overlapping positions from run.seed, each particle on the
 // periodic state of a lone particle of its size.
 Particles sample_volume_particles(const CaseDef& def, const PhysicsSet& physics, const VolumeGeometry& geo);

@@ -87,7 +87,7 @@ void VerletCellStrategy::build(Particles& p, const Box& box, NeighbourList& list
   // Cells about half the search radius wide, and not more cells than particles.
   Grid g;
   const int cap = std::max(1, static_cast<int>(std::cbrt(static_cast<double>(n))));
-  g.n = std::clamp(static_cast<int>(std::floor(2.0 * L / search_r)), 1, cap);
+  g.n = static_cast<int>(std::clamp(std::floor(2.0 * L / search_r), 1.0, static_cast<double>(cap)));  // no int overflow
   g.cell = L / g.n;
   g.reach = static_cast<int>(std::ceil(search_r / g.cell));
 

@@ -11,8 +11,6 @@ namespace sonodem {
 
 namespace {
 constexpr double kInf = 1e308;
-Range positive() { return {0.0, kInf, true, false}; }
-Range non_negative() { return {0.0, kInf, false, false}; }
 Range closed(double lo, double hi) { return {lo, hi, false, false}; }
 }  // namespace
 
@@ -21,17 +19,18 @@ Range closed(double lo, double hi) { return {lo, hi, false, false}; }
 const std::vector<KeySpec>& case_schema() {
   static const std::vector<KeySpec> schema = {
       {"case.type", FIELD(kind.type), "", "Scenario: two particles or a 3D periodic volume.", {}, {"pair", "volume"}},
-      {"gas.viscosity", FIELD(gas.viscosity), "Pa s", "Dynamic viscosity eta of the gas.", positive()},
-      {"gas.density", FIELD(gas.density), "kg/m^3", "Gas density rho_g.", positive()},
-      {"gas.sound_speed", FIELD(gas.sound_speed), "m/s", "Speed of sound c.", positive()},
-      {"acoustic.frequency", FIELD(acoustic.frequency), "Hz", "Sound frequency f.", {0.0, 1e7, true, false}},
+      {"gas.viscosity", FIELD(gas.viscosity), "Pa s", "Dynamic viscosity eta of the gas.", closed(1e-8, 100.0)},
+      {"gas.density", FIELD(gas.density), "kg/m^3", "Gas density rho_g.", closed(1e-6, 1e4)},
+      {"gas.sound_speed", FIELD(gas.sound_speed), "m/s", "Speed of sound c.", closed(1.0, 1e5)},
+      {"acoustic.frequency", FIELD(acoustic.frequency), "Hz", "Sound frequency f.", closed(1e-3, 1e7)},
       {"acoustic.spl", FIELD(acoustic.spl), "dB", "Sound pressure level (re 20 uPa); exactly one of spl and u0.",
        {0.0, 220.0, true, false}},
       {"acoustic.u0", FIELD(acoustic.u0), "m/s", "Gas velocity amplitude U0; exactly one of spl and u0.",
        {0.0, 343.0, true, false}},
       {"acoustic.wave", FIELD(acoustic.wave), "", "Travelling or standing plane wave (antinode at x = 0).", {},
        {"travelling", "standing"}},
-      {"acoustic.x0", FIELD(acoustic.x0), "m", "Position at which the long-wavelength field is evaluated."},
+      {"acoustic.x0", FIELD(acoustic.x0), "m", "Position at which the long-wavelength field is evaluated.",
+       closed(-1e6, 1e6)},
       {"drag.law", FIELD(drag.law), "", "Drag law: Stokes, or Oseen's correction 1 + 3 Re/16.", {}, {"oseen", "stokes"}},
       {"entrainment.mode", FIELD(entrainment.mode), "",
        "dynamic: oscillation from the equation of motion; prescribed: imposed q_p u_ac (pair cases).", {},
@@ -40,41 +39,41 @@ const std::vector<KeySpec>& case_schema() {
       {"wake.enabled", FIELD(wake.enabled), "", "Acoustic wake interaction (MODEL.md 5)."},
       {"wake.tangential", FIELD(wake.tangential), "", "Tangential convention: paper (sigma = -1) or oseen (+1).", {},
        {"paper", "oseen"}},
-      {"wake.cutoff", FIELD(wake.cutoff), "m", "Wake cutoff radius r_c; 0 = none.", non_negative()},
+      {"wake.cutoff", FIELD(wake.cutoff), "m", "Wake cutoff radius r_c; 0 = none.", closed(0.0, 10.0)},
       {"wake.cutoff_factor", FIELD(wake.cutoff_factor), "-",
-       "Volume cases: r_c = a R_pm (the paper's a); 0 = use wake.cutoff.", non_negative()},
+       "Volume cases: r_c = a R_pm (the paper's a); 0 = use wake.cutoff.", closed(0.0, 1e7)},
       {"radiation_pressure.enabled", FIELD(radiation_pressure.enabled), "", "Mutual radiation pressure (MODEL.md 6)."},
       {"body.gravity", FIELD(body.gravity), "", "Gravity -m g e_z."},
       {"body.buoyancy", FIELD(body.buoyancy), "", "Buoyancy +rho_g V g e_z."},
-      {"body.g", FIELD(body.g), "m/s^2", "Gravitational acceleration.", non_negative()},
+      {"body.g", FIELD(body.g), "m/s^2", "Gravitational acceleration.", closed(0.0, 1e4)},
       {"integrator.scheme", FIELD(integrator.scheme), "", "Time integrator (MODEL.md 7).", {}, {"exponential", "verlet"}},
       {"integrator.steps_per_period", FIELD(integrator.steps_per_period), "-", "Time steps per acoustic period n.",
        closed(4, 1e7)},
       {"run.t_end", FIELD(run.t_end), "s", "Simulated time; pair cases give up then (default 0.5; volume 10).",
-       positive()},
+       {0.0, 1e9, true, false}},
       {"run.seed", FIELD(run.seed), "-", "Random seed (volume positions and radii).", closed(0, 9.2e18)},
-      {"run.checkpoint_every", FIELD(run.checkpoint_every), "s", "Wall time between checkpoints (volume).", positive()},
-      {"pair.radius_1", FIELD(pair.radius_1), "m", "Radius of particle 1 (at the origin).", positive()},
-      {"pair.radius_2", FIELD(pair.radius_2), "m", "Radius of particle 2.", positive()},
-      {"pair.density_1", FIELD(pair.density_1), "kg/m^3", "Density of particle 1.", positive()},
-      {"pair.density_2", FIELD(pair.density_2), "kg/m^3", "Density of particle 2.", positive()},
-      {"pair.separation", FIELD(pair.separation), "m", "Initial centre distance r0 (> R1 + R2).", positive()},
+      {"run.checkpoint_every", FIELD(run.checkpoint_every), "s", "Wall time between checkpoints (volume).", {0.0, 1e9, true, false}},
+      {"pair.radius_1", FIELD(pair.radius_1), "m", "Radius of particle 1 (at the origin).", closed(1e-9, 0.01)},
+      {"pair.radius_2", FIELD(pair.radius_2), "m", "Radius of particle 2.", closed(1e-9, 0.01)},
+      {"pair.density_1", FIELD(pair.density_1), "kg/m^3", "Density of particle 1.", closed(1e-2, 1e5)},
+      {"pair.density_2", FIELD(pair.density_2), "kg/m^3", "Density of particle 2.", closed(1e-2, 1e5)},
+      {"pair.separation", FIELD(pair.separation), "m", "Initial centre distance r0 (> R1 + R2).", {0.0, 1.0, true, false}},
       {"pair.angle", FIELD(pair.angle), "deg", "Initial angle theta0 of the line of centres to the acoustic axis (x-z).",
        closed(-180.0, 180.0)},
       {"volume.count", FIELD(volume.count), "-", "Number of particles N.", closed(1, 5e7)},
-      {"volume.concentration", FIELD(volume.concentration), "1/m^3", "Initial number concentration N0.", positive()},
-      {"volume.radius_gm", FIELD(volume.radius_gm), "m", "Geometric mean radius R_pm of the lognormal.", positive()},
+      {"volume.concentration", FIELD(volume.concentration), "1/m^3", "Initial number concentration N0.", closed(1.0, 1e22)},
+      {"volume.radius_gm", FIELD(volume.radius_gm), "m", "Geometric mean radius R_pm of the lognormal.", closed(1e-9, 0.01)},
       {"volume.sigma_g", FIELD(volume.sigma_g), "-", "Geometric standard deviation (1 = monodisperse).",
        closed(1.0, 10.0)},
-      {"volume.density", FIELD(volume.density), "kg/m^3", "Particle density.", positive()},
-      {"volume.skin", FIELD(volume.skin), "m", "Verlet-list skin; 0 = automatic, max(0.1 r_c, 0.4 U0/omega).", non_negative()},
+      {"volume.density", FIELD(volume.density), "kg/m^3", "Particle density.", closed(1e-2, 1e5)},
+      {"volume.skin", FIELD(volume.skin), "m", "Verlet-list skin; 0 = automatic, max(0.1 r_c, 0.4 U0/omega).", closed(0.0, 10.0)},
       {"output.trajectory_stride", FIELD(output.trajectory_stride), "steps", "Pair trajectory: a row every n steps.",
        closed(1, 1e9)},
-      {"output.interval", FIELD(output.interval), "s", "Volume time series interval (simulated time).", positive()},
+      {"output.interval", FIELD(output.interval), "s", "Volume time series interval (simulated time).", {0.0, 1e9, true, false}},
       {"output.histogram_interval", FIELD(output.histogram_interval), "s", "Size distribution snapshot interval.",
-       positive()},
+       {0.0, 1e9, true, false}},
       {"output.histogram_bins", FIELD(output.histogram_bins), "-", "Logarithmic radius bins.", closed(1, 10000)},
-      {"output.vtk_interval", FIELD(output.vtk_interval), "s", "VTK snapshot interval; 0 = off.", non_negative()},
+      {"output.vtk_interval", FIELD(output.vtk_interval), "s", "VTK snapshot interval; 0 = off.", closed(0.0, 1e9)},
   };
   return schema;
 }
@@ -152,9 +151,35 @@ std::string value_text(const Value& v) {
 }
 
 void check_range(const KeySpec& s, double v, const Value& shown) {
+  if (!std::isfinite(v))
+    throw ConfigError(fmt::format("{} = {} is not a finite number: accepted {}{}", s.key, value_text(shown),
+                                  s.range.describe(), unit_suffix(s)));
   if (!s.range.contains(v))
     throw ConfigError(fmt::format("{} = {} is out of range: accepted {}{}", s.key, value_text(shown), s.range.describe(),
                                   unit_suffix(s)));
+}
+// A --set number: an integer (for integer keys) or a double. A literal beyond the range of a
+// double (1e400, 1e-400) is an error, never a silent 0 or infinity.
+Value parse_number(const KeySpec& s, std::string_view text) {
+  const bool integer = s.type_name() == "integer";
+  std::string_view digits = text;
+  if (digits.starts_with('+')) digits.remove_prefix(1);  // TOML allows +5
+  const bool signed_twice = digits.size() != text.size() && (digits.starts_with('+') || digits.starts_with('-'));
+  const char *b = digits.data(), *e = digits.data() + digits.size();
+  std::int64_t n = 0;
+  if (integer && !signed_twice) {
+    const auto r = std::from_chars(b, e, n);
+    if (r.ptr == e && r.ec == std::errc()) return n;
+  }
+  double d = 0.0;
+  const auto r = signed_twice ? std::from_chars_result{b, std::errc::invalid_argument} : std::from_chars(b, e, d);
+  if (r.ec == std::errc::result_out_of_range && r.ptr == e)
+    throw ConfigError(fmt::format("--set {}={}: the value is beyond the range of a double (magnitude 1e-308 to "
+                                  "1e308); accepted {}{}", s.key, text, s.range.describe(), unit_suffix(s)));
+  if (digits.empty() || r.ec != std::errc() || r.ptr != e)
+    throw ConfigError(fmt::format("--set {}={}: expected {}{}", s.key, text, integer ? "an integer" : "a number",
+                                  unit_suffix(s)));
+  return d;
 }
 }  // namespace
 
@@ -183,10 +208,18 @@ void set_value(CaseDef& def, const KeySpec& s, const Value& value) {
       check_range(s, v, value);
       *field = v;
     } else if constexpr (std::is_same_v<F, std::int64_t>) {
-      const auto* n = std::get_if<std::int64_t>(&value);
-      if (!n) type_error(s, value);
-      check_range(s, static_cast<double>(*n), value);
-      *field = *n;
+      std::int64_t n = 0;
+      if (const auto* i = std::get_if<std::int64_t>(&value)) {
+        n = *i;
+      } else if (const auto* d = std::get_if<double>(&value); d && std::isfinite(*d) && std::trunc(*d) == *d) {
+        // An integral float (1e7, 250.0) is an integer; the range check below keeps it within int64.
+        check_range(s, *d, value);
+        n = static_cast<std::int64_t>(*d);
+      } else {
+        type_error(s, value);
+      }
+      check_range(s, static_cast<double>(n), value);
+      *field = n;
     } else if constexpr (std::is_same_v<F, bool>) {
       const auto* b = std::get_if<bool>(&value);
       if (!b) type_error(s, value);
@@ -211,14 +244,7 @@ void apply_override(CaseDef& def, std::string_view assignment) {
   const std::string_view type = s->type_name();
   Value v = std::string(text);
   if (type == "number" || type == "integer") {
-    double d = 0.0;
-    std::int64_t n = 0;
-    const char* end = text.data() + text.size();
-    if (type == "integer" && std::from_chars(text.data(), end, n).ptr == end && !text.empty()) v = n;
-    else if (std::from_chars(text.data(), end, d).ptr == end && !text.empty()) v = d;
-    else
-      throw ConfigError(fmt::format("--set {}={}: expected {}{}", key, text,
-                                    type == "integer" ? "an integer" : "a number", unit_suffix(*s)));
+    v = parse_number(*s, text);
   } else if (type == "boolean") {
     if (text == "true") v = true;
     else if (text == "false") v = false;
@@ -265,6 +291,7 @@ void check_verlet_step(const CaseDef& def, double radius_m, double density_kg_m3
 }
 
 void validate(const CaseDef& def) {
+  check_limits(def);
   const auto& a = def.acoustic;
   if (a.spl && a.u0)
     throw ConfigError(fmt::format("acoustic.spl = {} and acoustic.u0 = {} are both given: give exactly one", *a.spl, *a.u0));

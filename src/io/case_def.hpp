@@ -145,8 +145,14 @@ void apply_override(CaseDef& def, std::string_view assignment);
 std::string format_value(const CaseDef& def, const KeySpec& spec);
 bool is_set(const CaseDef& def, const KeySpec& spec);
 
-// Cross-key checks (SPL and U0, prescribed entrainment, pair geometry, Verlet stability).
+// Cross-key checks (SPL and U0, prescribed entrainment, pair geometry, Verlet stability, limits).
 void validate(const CaseDef& def);
+// What a run can do (case_limits.cpp): at least one and at most kMaxSteps time steps, and output
+// files of at most kMaxOutputRows rows and kMaxSnapshots VTK snapshots.
+inline constexpr double kMaxSteps = 1e10;
+inline constexpr double kMaxOutputRows = 1e8;
+inline constexpr double kMaxSnapshots = 1e5;
+void check_limits(const CaseDef& def);
 // Refuses a velocity-Verlet step that is unstable for the smallest particle (MODEL.md 7).
 void check_verlet_step(const CaseDef& def, double smallest_radius_m, double density_kg_m3);
 double time_step(const CaseDef& def);  // dt = 1 / (f n) [s]

@@ -3,6 +3,8 @@
 
 #include <fmt/format.h>
 
+#include <charconv>
+#include <cmath>
 #include <fstream>
 #include <sstream>
 #include <toml++/toml.h>
@@ -16,17 +18,40 @@ std::string where(std::string_view source, const toml::node& node) {
   return b.line ? fmt::format("{}:{}: ", source, b.line) : fmt::format("{}: ", source);
 }
 
-void read_table(const toml::table& table, const std::string& prefix, CaseDef& def, std::string_view source) {
+// toml++ reads a float literal below the smallest double (1e-400) as 0 without a word; the
+// literal is read again from the text to tell such a value from a real zero.
+bool underflows(std::string_view text, const toml::node& node) {
+  const auto& b = node.source().begin;
+  if (!b.line || !b.column) return false;
+  std::size_t pos = 0;
+  for (std::uint32_t line = 1; line < b.line && pos != std::string_view::npos; ++line) {
+    pos = text.find('\n', pos);
+    if (pos != std::string_view::npos) ++pos;
+  }
+  if (pos == std::string_view::npos || pos + b.column - 1 >= text.size()) return false;
+  std::string_view lit = text.substr(pos + b.column - 1);
+  if (!lit.empty() && (lit.front() == '+' || lit.front() == '-')) lit.remove_prefix(1);
+  double v = 0.0;
+  return std::from_chars(lit.data(), lit.data() + lit.size(), v).ec == std::errc::result_out_of_range;
+}
+
+void read_table(const toml::table& table, const std::string& prefix, CaseDef& def, std::string_view source,
+                std::string_view text) {
   for (auto&& [name, node] : table) {
     const std::string key = prefix.empty() ? std::string(name.str()) : prefix + "." + std::string(name.str());
     if (const auto* sub = node.as_table()) {
-      read_table(*sub, key, def, source);
+      read_table(*sub, key, def, source, text);
       continue;
     }
     const KeySpec* spec = find_key(key);
     if (!spec) throw ConfigError(where(source, node) + unknown_key_message(key));
     Value value;
-    if (auto v = node.value_exact<double>()) value = *v;
+    if (auto v = node.value_exact<double>()) {
+      if (std::fpclassify(*v) == FP_ZERO && underflows(text, node))
+        throw ConfigError(fmt::format("{}{}: the value is beyond the range of a double (magnitude 1e-308 to 1e308); "
+                                      "accepted {}", where(source, node), key, spec->range.describe()));
+      value = *v;
+    }
     else if (auto n = node.value_exact<std::int64_t>()) value = *n;
     else if (auto b = node.value_exact<bool>()) value = *b;
     else if (auto s = node.value_exact<std::string>()) value = *s;
@@ -56,7 +81,7 @@ CaseDef parse_case_text(std::string_view text, std::string_view source) {
                                   e.description()));
   }
   CaseDef def;
-  read_table(table, "", def, source);
+  read_table(table, "", def, source, text);
   return def;
 }
 

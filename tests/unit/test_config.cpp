@@ -63,7 +63,7 @@ TEST(Config, WrongType) {
 
 TEST(Config, ValueOutOfRange) {
   const std::string e = parse_error("[acoustic]\nfrequency = -700\nu0 = 0.44\n");
-  EXPECT_NE(e.find("acoustic.frequency = -700 is out of range: accepted (0, 1e+07] (Hz)"), std::string::npos) << e;
+  EXPECT_NE(e.find("acoustic.frequency = -700 is out of range: accepted [0.001, 1e+07] (Hz)"), std::string::npos) << e;
   const std::string q = parse_error(kMinimal + "[entrainment]\nmode = \"prescribed\"\nqp = 1.5\n");
   EXPECT_NE(q.find("entrainment.qp = 1.5 is out of range: accepted [0, 1]"), std::string::npos) << q;
   const std::string c = parse_error(kMinimal + "[wake]\ntangential = \"sideways\"\n");
