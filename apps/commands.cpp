@@ -2,7 +2,12 @@
 
 #include <fmt/format.h>
 
+#include <spawn.h>
+#include <sys/wait.h>
+
+#include <cerrno>
 #include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <limits>
 
@@ -11,6 +16,8 @@
 #include "io/config.hpp"
 #include "io/run_info.hpp"
 #include "physics/acoustic_field.hpp"
+
+extern char** environ;
 
 namespace sonodem::app {
 
@@ -21,11 +28,32 @@ fs::path source_dir() {
   return SONODEM_SOURCE_DIR;
 }
 
+// No shell: the script and its arguments go to python3 as an argument vector, so that quotes,
+// spaces, dollar signs and any other bytes in a path are only ever a path.
 int run_python(const fs::path& script, const std::vector<std::string>& args) {
-  std::string cmd = fmt::format("/usr/bin/python3 '{}'", script.string());
-  for (const auto& a : args) cmd += fmt::format(" '{}'", a);
-  const int status = std::system(cmd.c_str());
-  return status == 0 ? 0 : 1;
+  std::vector<std::string> argv_s{"/usr/bin/python3", script.string()};
+  argv_s.insert(argv_s.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (auto& a : argv_s) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  pid_t pid = 0;
+  const int err = ::posix_spawn(&pid, argv[0], nullptr, nullptr, argv.data(), environ);
+  if (err != 0) {
+    fmt::print(stderr, "sonodem: cannot start {}: {}\n", argv_s[0], std::strerror(err));
+    return 1;
+  }
+  int status = 0;
+  while (::waitpid(pid, &status, 0) < 0)
+    if (errno != EINTR) {
+      fmt::print(stderr, "sonodem: waiting for {}: {}\n", script.string(), std::strerror(errno));
+      return 1;
+    }
+  if (WIFEXITED(status) && WEXITSTATUS(status) == 0) return 0;
+  if (WIFSIGNALED(status))
+    fmt::print(stderr, "sonodem: {} was killed by signal {}\n", script.string(), WTERMSIG(status));
+  else
+    fmt::print(stderr, "sonodem: {} exited with status {}\n", script.string(), WEXITSTATUS(status));
+  return 1;
 }
 
 namespace {

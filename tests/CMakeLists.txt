@@ -47,6 +47,11 @@ add_test(NAME cli.pairs_batch
   COMMAND ${CMAKE_COMMAND} -DPROG=$<TARGET_FILE:sonodem> -DCASE=${EX} -DTABLE=${PROJECT_SOURCE_DIR}/examples/gonzalez2003/table1.csv
           -DOUT=${CMAKE_CURRENT_BINARY_DIR}/pairs_out.csv -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_pairs.cmake)
 
+# No shell: output paths with quotes, spaces, $ and non-ASCII characters; plot failures reported.
+add_test(NAME cli.no_shell
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/cli_no_shell.sh $<TARGET_FILE:sonodem> ${CMAKE_CURRENT_BINARY_DIR}/cli_no_shell)
+set_tests_properties(cli.no_shell PROPERTIES PASS_REGULAR_EXPRESSION "2 passed, 0 failed" TIMEOUT 120)
+
 # Volume runs through the program: signals, kill -9, resume; VTK read back by VTK; plots.
 set(FLYASH ${PROJECT_SOURCE_DIR}/examples/flyash/145dB_333_a720.toml)
 add_test(NAME cli.volume_signals_and_resume
