@@ -17,6 +17,7 @@ find_package(fmt REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(tomlplusplus REQUIRED)
 find_package(nlohmann_json REQUIRED)
+find_package(ZLIB REQUIRED)  # CRC-32 of checkpoints
 
 option(SONODEM_NATIVE "Compile for this machine's vector units (-march=native)" ON)
 add_compile_options(-Wall -Wextra -Wpedantic -fno-math-errno)
@@ -54,7 +55,7 @@ target_include_directories(sonodem_core PUBLIC src)
 # The wake kernel needs glibc's vector exp (libmvec), which GCC only calls under -ffast-math.
 # The file avoids infinities and NaNs on purpose; reductions run in a fixed order per particle.
 set_source_files_properties(src/physics/wake.cpp PROPERTIES COMPILE_OPTIONS "-ffast-math")
-target_link_libraries(sonodem_core PUBLIC fmt::fmt OpenMP::OpenMP_CXX PRIVATE nlohmann_json::nlohmann_json)
+target_link_libraries(sonodem_core PUBLIC fmt::fmt OpenMP::OpenMP_CXX PRIVATE nlohmann_json::nlohmann_json ZLIB::ZLIB)
 target_compile_definitions(sonodem_core PUBLIC SONODEM_VERSION="${PROJECT_VERSION}")
 
 add_library(sonodem_config src/io/config.cpp)

@@ -2,12 +2,15 @@
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include <csignal>
 #include <cstdio>
 
 #include "apps/commands.hpp"
 #include "io/case_def.hpp"
 
 int main(int argc, char** argv) {
+  // A file over `ulimit -f` is then a write error that is reported, not a silent death.
+  std::signal(SIGXFSZ, SIG_IGN);
   using namespace sonodem::app;
   namespace fs = std::filesystem;
   CLI::App app{"sonodem: discrete element simulation of acoustic agglomeration (MODEL.md)"};

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Installs the Debian packages sonodem needs, only those that are missing (run as root or via sudo).
 set -euo pipefail
-pkgs=(g++ cmake ninja-build make libtomlplusplus-dev libcli11-dev libfmt-dev nlohmann-json3-dev
+pkgs=(g++ cmake ninja-build make libtomlplusplus-dev libcli11-dev libfmt-dev nlohmann-json3-dev zlib1g-dev
       libgtest-dev libbenchmark-dev python3-numpy python3-matplotlib python3-vtk9)
 missing=()
 for p in "${pkgs[@]}"; do

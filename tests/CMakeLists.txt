@@ -57,6 +57,9 @@ set(FLYASH ${PROJECT_SOURCE_DIR}/examples/flyash/145dB_333_a720.toml)
 add_test(NAME cli.volume_signals_and_resume
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/cli_volume.sh $<TARGET_FILE:sonodem> ${FLYASH} ${CMAKE_CURRENT_BINARY_DIR}/cli_volume)
 set_tests_properties(cli.volume_signals_and_resume PROPERTIES PASS_REGULAR_EXPRESSION "3 passed, 0 failed" TIMEOUT 300)
+add_test(NAME cli.checkpoint_damage
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/cli_checkpoint.sh $<TARGET_FILE:sonodem> ${FLYASH} ${CMAKE_CURRENT_BINARY_DIR}/cli_checkpoint)
+set_tests_properties(cli.checkpoint_damage PROPERTIES PASS_REGULAR_EXPRESSION "11 passed, 0 failed" TIMEOUT 300)
 add_test(NAME cli.volume_outputs_run
   COMMAND sonodem run ${FLYASH} -q -o ${CMAKE_CURRENT_BINARY_DIR}/vtk_run --set run.t_end=0.004 --set output.vtk_interval=0.001
           --set output.interval=0.001 --set volume.count=300)

@@ -3,7 +3,9 @@
 #include <fcntl.h>
 #include <fmt/format.h>
 #include <unistd.h>
+#include <zlib.h>
 
+#include <cerrno>
 #include <cstring>
 #include <fstream>
 #include <sstream>
@@ -15,7 +17,30 @@ namespace sonodem {
 namespace fs = std::filesystem;
 
 namespace {
-constexpr char kMagic[16] = "SONODEM-CKPT-01";
+// Layout (docs/volume.md): magic, version, byte-order mark, reserved, payload size, case hash,
+// payload, CRC-32 of everything before it. All integers little-endian (this machine's order; the
+// byte-order mark refuses a file from a big-endian machine).
+constexpr char kMagic[12] = {'S', 'O', 'N', 'O', 'D', 'E', 'M', '-', 'C', 'K', 'P', 'T'};
+constexpr std::uint32_t kByteOrder = 0x01020304u;
+constexpr std::size_t kHeaderSize = 40, kTrailerSize = 4;
+
+std::uint32_t crc32_of(const char* data, std::size_t n) {
+  uLong crc = ::crc32(0L, Z_NULL, 0);
+  while (n > 0) {  // zlib takes uInt lengths
+    const auto chunk = static_cast<uInt>(std::min<std::size_t>(n, 1u << 30));
+    crc = ::crc32(crc, reinterpret_cast<const Bytef*>(data), chunk);
+    data += chunk;
+    n -= chunk;
+  }
+  return static_cast<std::uint32_t>(crc);
+}
+
+template <class T>
+T load_at(const std::string& bytes, std::size_t offset) {
+  T v;
+  std::memcpy(&v, bytes.data() + offset, sizeof(T));
+  return v;
+}
 
 void save_particles(std::ostream& out, const Particles& p) {
   for (const auto* v : {&p.x, &p.y, &p.z, &p.vx, &p.vy, &p.vz, &p.radius, &p.density}) write_vector(out, *v);
@@ -24,24 +49,65 @@ void save_particles(std::ostream& out, const Particles& p) {
 void load_particles(std::istream& in, Particles& p) {
   for (auto* v : {&p.x, &p.y, &p.z, &p.vx, &p.vy, &p.vz, &p.radius, &p.density}) read_vector(in, *v);
   read_vector(in, p.id);
+  for (const auto* v : {&p.y, &p.z, &p.vx, &p.vy, &p.vz, &p.radius, &p.density})
+    if (v->size() != p.x.size()) throw std::runtime_error("particle arrays of different lengths");
+  if (p.id.size() != p.x.size()) throw std::runtime_error("particle arrays of different lengths");
+}
+
+[[noreturn]] void write_failed(const fs::path& tmp, int fd, const char* what, int err) {
+  if (fd >= 0) ::close(fd);
+  ::unlink(tmp.c_str());  // the previous checkpoint stays; no partial file is left beside it
+  throw std::runtime_error(fmt::format("cannot write checkpoint '{}' ({}): {}; the previous checkpoint is kept",
+                                       tmp.string(), what, std::strerror(err)));
 }
 
 void write_file_atomically(const fs::path& file, const std::string& bytes) {
   const fs::path tmp = file.string() + ".tmp";
   const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  if (fd < 0) throw std::runtime_error(fmt::format("cannot write checkpoint '{}': {}", tmp.string(), std::strerror(errno)));
+  if (fd < 0) write_failed(tmp, -1, "open", errno);
   std::size_t done = 0;
   while (done < bytes.size()) {
     const ssize_t w = ::write(fd, bytes.data() + done, bytes.size() - done);
-    if (w <= 0) {
-      ::close(fd);
-      throw std::runtime_error(fmt::format("cannot write checkpoint '{}': {}", tmp.string(), std::strerror(errno)));
-    }
+    if (w < 0 && errno == EINTR) continue;
+    if (w <= 0) write_failed(tmp, fd, "write", w < 0 ? errno : ENOSPC);
     done += static_cast<std::size_t>(w);
   }
-  ::fsync(fd);
-  ::close(fd);
-  fs::rename(tmp, file);  // atomic on POSIX file systems
+  if (::fsync(fd) != 0) write_failed(tmp, fd, "fsync", errno);
+  if (::close(fd) != 0) write_failed(tmp, -1, "close", errno);
+  if (::rename(tmp.c_str(), file.c_str()) != 0) write_failed(tmp, -1, "rename", errno);  // atomic on POSIX
+}
+
+// The whole file, checked: size, magic, version, byte order, CRC and case. Returns the payload.
+std::string verified_payload(const fs::path& file, std::uint64_t case_hash) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw CheckpointError(fmt::format("no readable checkpoint '{}'", file.string()));
+  std::ostringstream s;
+  s << in.rdbuf();
+  const std::string bytes = s.str();
+  const std::string name = file.string();
+  if (bytes.size() < sizeof kMagic || std::memcmp(bytes.data(), kMagic, sizeof kMagic) != 0)
+    throw CheckpointError(fmt::format("'{}' is not a sonodem checkpoint", name));
+  if (bytes.size() < kHeaderSize + kTrailerSize)
+    throw CheckpointError(fmt::format("checkpoint '{}' is truncated: {} bytes", name, bytes.size()));
+  const auto version = load_at<std::uint32_t>(bytes, 12);
+  if (version != kCheckpointVersion) {
+    const bool v1 = bytes.compare(12, 3, "-01") == 0;
+    throw CheckpointError(fmt::format("checkpoint '{}' has format version {}; this sonodem reads version {} only",
+                                      name, v1 ? "1 (before checksums)" : std::to_string(version), kCheckpointVersion));
+  }
+  if (load_at<std::uint32_t>(bytes, 16) != kByteOrder)
+    throw CheckpointError(fmt::format("checkpoint '{}' was written with another byte order", name));
+  const auto payload = load_at<std::uint64_t>(bytes, 24);
+  if (payload != bytes.size() - kHeaderSize - kTrailerSize)
+    throw CheckpointError(fmt::format("checkpoint '{}' is truncated or damaged: {} bytes, the header says {}", name,
+                                      bytes.size(), payload + kHeaderSize + kTrailerSize));
+  const std::size_t body = kHeaderSize + payload;
+  const std::uint32_t stored = load_at<std::uint32_t>(bytes, body), actual = crc32_of(bytes.data(), body);
+  if (stored != actual)
+    throw CheckpointError(fmt::format("checkpoint '{}' is corrupted: CRC-32 {:08x}, stored {:08x}", name, actual, stored));
+  if (load_at<std::uint64_t>(bytes, 32) != case_hash)
+    throw CheckpointError(fmt::format("checkpoint '{}' belongs to another case than the run's case.toml", name));
+  return bytes.substr(kHeaderSize, payload);
 }
 }  // namespace
 
@@ -53,34 +119,43 @@ std::uint64_t fnv1a_hash(std::string_view text) {
 
 void write_checkpoint(const fs::path& file, const Simulation& sim, const VerletCellStrategy& strategy,
                       VolumeOutputs& outputs, std::uint64_t case_hash) {
+  std::ostringstream body(std::ios::binary);
+  write_value(body, sim.counters());
+  save_particles(body, sim.particles());
+  sim.neighbour_list().save(body);
+  strategy.save(body);
+  outputs.save(body);
+  const std::string payload = body.str();
   std::ostringstream out(std::ios::binary);
   out.write(kMagic, sizeof kMagic);
+  write_value(out, kCheckpointVersion);
+  write_value(out, kByteOrder);
+  write_value(out, std::uint32_t{0});
+  write_value(out, static_cast<std::uint64_t>(payload.size()));
   write_value(out, case_hash);
-  write_value(out, sim.counters());
-  save_particles(out, sim.particles());
-  sim.neighbour_list().save(out);
-  strategy.save(out);
-  outputs.save(out);
-  write_file_atomically(file, out.str());
+  out << payload;
+  std::string bytes = out.str();
+  const std::uint32_t crc = crc32_of(bytes.data(), bytes.size());
+  bytes.append(reinterpret_cast<const char*>(&crc), sizeof crc);
+  write_file_atomically(file, bytes);
 }
 
 void read_checkpoint(const fs::path& file, Simulation& sim, VerletCellStrategy& strategy, VolumeOutputs& outputs,
                      std::uint64_t case_hash) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw std::runtime_error(fmt::format("no checkpoint '{}'", file.string()));
-  char magic[sizeof kMagic];
-  in.read(magic, sizeof magic);
-  if (!in || std::memcmp(magic, kMagic, sizeof magic) != 0)
-    throw std::runtime_error(fmt::format("'{}' is not a sonodem checkpoint", file.string()));
-  std::uint64_t hash = 0;
-  read_value(in, hash);
-  if (hash != case_hash)
-    throw std::runtime_error(fmt::format("checkpoint '{}' belongs to another case than case.toml", file.string()));
-  read_value(in, sim.mutable_counters());
-  load_particles(in, sim.mutable_particles());
-  sim.mutable_neighbour_list().load(in);
-  strategy.load(in);
-  outputs.load(in);
+  std::istringstream in(verified_payload(file, case_hash), std::ios::binary);
+  try {
+    read_value(in, sim.mutable_counters());
+    load_particles(in, sim.mutable_particles());
+    sim.mutable_neighbour_list().load(in);
+    strategy.load(in);
+    outputs.load(in);  // reads and checks the recorded file sizes; changes nothing yet
+    if (in.peek() != std::char_traits<char>::eof()) throw std::runtime_error("bytes left over after the state");
+  } catch (const ConfigError&) {  // CheckpointError, CheckpointFilesError
+    throw;
+  } catch (const std::exception& e) {  // a valid CRC but an inconsistent state: written by another build
+    throw CheckpointError(fmt::format("checkpoint '{}' does not match this build of sonodem: {}", file.string(), e.what()));
+  }
+  outputs.restore_files();  // only now: truncate the outputs to their length at the checkpoint
 }
 
 std::uint64_t state_hash(const Simulation& sim) {

@@ -1,24 +1,37 @@
 #pragma once
 // Checkpoints of a volume run: everything the future of the run depends on (particles in their
 // current order, counters, the neighbour list with its partner order, the Verlet reference
-// positions and contact candidates, the output files' lengths). Written atomically: a temporary
-// file, fsync, rename, so that a kill at any moment leaves the previous checkpoint intact.
+// positions and contact candidates, the output files' lengths). The file carries a format version
+// and a CRC-32 over all of it (layout in docs/volume.md); it is written atomically (a temporary
+// file, fsync, rename), so that a kill at any moment leaves the previous checkpoint intact.
 #include <cstdint>
 #include <filesystem>
 #include <string_view>
 
 #include "core/simulation.hpp"
 #include "core/verlet_list.hpp"
+#include "io/case_def.hpp"
 #include "io/volume_outputs.hpp"
 
 namespace sonodem {
 
+inline constexpr std::uint32_t kCheckpointVersion = 2;
+
+// A checkpoint that cannot be used (missing, truncated, corrupted, another format version, another
+// case): bad input to `sonodem resume`, exit status 2. Nothing has been modified when it is thrown.
+struct CheckpointError : ConfigError {
+  using ConfigError::ConfigError;
+};
+
 std::uint64_t fnv1a_hash(std::string_view text);
 
+// Throws std::runtime_error when the file cannot be written completely (a full disk); the previous
+// checkpoint is then left as it was.
 void write_checkpoint(const std::filesystem::path& file, const Simulation& sim, const VerletCellStrategy& strategy,
                       VolumeOutputs& outputs, std::uint64_t case_hash);
 
-// Restores into a simulation made from the same case; throws on a mismatch or a damaged file.
+// Restores into a simulation made from the same case; throws CheckpointError, before anything in
+// the run directory is changed, on a damaged, foreign or mismatched file.
 void read_checkpoint(const std::filesystem::path& file, Simulation& sim, VerletCellStrategy& strategy,
                      VolumeOutputs& outputs, std::uint64_t case_hash);
 

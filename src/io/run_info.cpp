@@ -35,7 +35,18 @@ void write_run_json(const std::filesystem::path& file, const CaseDef& def, const
       {"derived", derived},
       {"status", info.status},
   };
-  std::ofstream(file) << doc.dump(2) << '\n';
+  // Written beside and renamed, so that a full disk leaves the previous run.json, not half of one.
+  const std::filesystem::path tmp = file.string() + ".tmp";
+  {
+    std::ofstream out(tmp);
+    out << doc.dump(2, ' ', false, json::error_handler_t::replace) << '\n';
+    out.close();
+    if (!out) {
+      std::filesystem::remove(tmp);
+      throw std::runtime_error("cannot write '" + file.string() + "' (disk full?)");
+    }
+  }
+  std::filesystem::rename(tmp, file);
 }
 
 }  // namespace sonodem

@@ -3,7 +3,9 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 
 #include "core/serialize.hpp"
 
@@ -131,21 +133,35 @@ void VolumeOutputs::write_pvd() const {
 void VolumeOutputs::save(std::ostream& out) {
   series_.flush();
   distribution_.flush();
+  if (!series_ || !distribution_)  // a full disk: the checkpoint must not record rows that are not there
+    throw std::runtime_error(fmt::format("cannot write the time series in '{}': {}", dir_.string(), std::strerror(errno)));
   write_value(out, static_cast<std::uint64_t>(fs::file_size(dir_ / "timeseries.csv")));
   write_value(out, static_cast<std::uint64_t>(fs::file_size(dir_ / "size_distribution.csv")));
   write_vector(out, snapshot_times_);
 }
 
 void VolumeOutputs::load(std::istream& in) {
-  std::uint64_t series_size = 0, distribution_size = 0;
-  read_value(in, series_size);
-  read_value(in, distribution_size);
+  read_value(in, pending_series_size_);
+  read_value(in, pending_distribution_size_);
   read_vector(in, snapshot_times_);
+  // Resuming may only cut rows written after the checkpoint; shorter files were changed since.
+  for (const auto& [name, size] : {std::pair{"timeseries.csv", pending_series_size_},
+                                   std::pair{"size_distribution.csv", pending_distribution_size_}}) {
+    std::error_code ec;
+    const auto have = fs::file_size(dir_ / name, ec);
+    if (ec || have < size)
+      throw CheckpointFilesError(fmt::format("'{}' is {} than at the checkpoint ({} bytes): the run directory was "
+                                             "changed since; it cannot be resumed", (dir_ / name).string(),
+                                             ec ? "missing or unreadable, not longer" : "shorter", size));
+  }
+}
+
+void VolumeOutputs::restore_files() {
   series_.close();
   distribution_.close();
   // Rows written after the checkpoint are dropped; the resumed run writes them again.
-  fs::resize_file(dir_ / "timeseries.csv", series_size);
-  fs::resize_file(dir_ / "size_distribution.csv", distribution_size);
+  fs::resize_file(dir_ / "timeseries.csv", pending_series_size_);
+  fs::resize_file(dir_ / "size_distribution.csv", pending_distribution_size_);
   open_files(false);
   if (vtk_stride_ > 0) write_pvd();
 }

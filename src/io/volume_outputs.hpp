@@ -25,8 +25,9 @@ class VolumeOutputs final : public Observer {
   void start(const Simulation& sim);  // a fresh run: truncates the files, writes the t = 0 rows
   void on_step(const Simulation& sim) override;
 
-  void save(std::ostream& out);                             // flushes, records file sizes
-  void load(std::istream& in);                              // truncates files to the recorded sizes
+  void save(std::ostream& out);  // flushes, records file sizes; throws when the files could not be written
+  void load(std::istream& in);   // reads the recorded sizes and checks the files against them
+  void restore_files();          // after load: truncates the files to the recorded sizes
   const std::vector<double>& bin_edges() const { return edges_; }
 
  private:
@@ -43,6 +44,12 @@ class VolumeOutputs final : public Observer {
   std::vector<double> edges_;  // radius bin edges [m]
   std::ofstream series_, distribution_;
   std::vector<double> snapshot_times_;
+  std::uint64_t pending_series_size_ = 0, pending_distribution_size_ = 0;
+};
+
+// The output files do not match a checkpoint (shorter or missing): bad input to resume (exit 2).
+struct CheckpointFilesError : ConfigError {
+  using ConfigError::ConfigError;
 };
 
 }  // namespace sonodem

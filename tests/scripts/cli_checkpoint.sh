@@ -1,0 +1,62 @@
+#!/usr/bin/env bash
+# Checkpoints that detect damage, through the real program: `sonodem resume` refuses a corrupted,
+# truncated, foreign-version or mismatched checkpoint with exit status 2 and one error line, and
+# changes nothing in the run directory; a full disk (ulimit -f) while writing a checkpoint is a
+# clear error that keeps the previous checkpoint, and the run then resumes to the files of an
+# uninterrupted run. Usage: cli_checkpoint.sh SONODEM CASE WORKDIR
+set -euo pipefail
+prog=$1 case=$2 work=$3
+rm -rf "$work"; mkdir -p "$work"
+sets=(--set run.t_end=0.005 --set output.interval=0.0005 --set volume.count=300 --set run.checkpoint_every=1000)
+"$prog" run "$case" -o "$work/full" -q "${sets[@]}" > /dev/null
+set +e; "$prog" run "$case" -o "$work/cut" -q "${sets[@]}" --interrupt-at-step 700 > /dev/null 2>&1; rc=$?; set -e
+[ "$rc" -eq 130 ] || { echo "FAIL: interrupted run gave $rc"; exit 1; }
+ck=$work/cut/checkpoint.bin
+size=$(stat -c %s "$ck")
+digest() { (cd "$1" && find . -type f | LC_ALL=C sort | xargs -d '\n' md5sum); }
+passed=0
+
+# Each damage is applied to a copy; resume must refuse it (exit 2, one line naming the problem)
+# and leave every file of the copy as it was.
+refuse() {  # name, expected message, command that damages "$d"
+  local name=$1 want=$2 d=$work/$1
+  rm -rf "$d"; cp -r "$work/cut" "$d"
+  (cd "$d" && eval "$3")
+  local before; before=$(digest "$d")
+  set +e; "$prog" resume "$d" -q > "$d.out" 2> "$d.err"; local rc=$?; set -e
+  [ "$rc" -eq 2 ] || { echo "FAIL: $name: exit status $rc, expected 2"; cat "$d.err"; exit 1; }
+  [ "$(wc -l < "$d.err")" -eq 1 ] && grep -q "$want" "$d.err" || { echo "FAIL: $name: message"; cat "$d.err"; exit 1; }
+  [ "$before" = "$(digest "$d")" ] || { echo "FAIL: $name: resume changed the run directory"; exit 1; }
+  echo "$name: refused ($(cut -c1-110 "$d.err"))"
+  passed=$((passed + 1))
+}
+flip() { python3 -c "import sys; f=open('checkpoint.bin','r+b'); f.seek(int(sys.argv[1])); b=f.read(1); f.seek(-1,1); f.write(bytes([b[0]^0x10]))" "$1"; }
+refuse flip_middle "is corrupted: CRC-32" "flip $((size / 2))"
+refuse flip_particles "is corrupted: CRC-32" "flip 200"
+refuse flip_crc "is corrupted: CRC-32" "flip $((size - 2))"
+refuse truncated "is truncated" "head -c $((size / 3)) checkpoint.bin > t && mv t checkpoint.bin"
+refuse empty "is not a sonodem checkpoint" ": > checkpoint.bin"
+refuse foreign_version "format version 3; this sonodem reads version 2" \
+  "python3 -c \"f=open('checkpoint.bin','r+b'); f.seek(12); f.write((3).to_bytes(4,'little'))\""
+refuse version_1 "format version 1 (before checksums)" \
+  "python3 -c \"f=open('checkpoint.bin','r+b'); f.seek(12); f.write(b'-01\\\\0')\""
+refuse other_case "belongs to another case" "sed -i 's/^seed = 1$/seed = 2/' case.toml"
+refuse short_series "timeseries.csv' is shorter than at the checkpoint" \
+  "head -c 100 timeseries.csv > t && mv t timeseries.csv"
+
+# A full disk: the checkpoint written at the end of the resumed run does not fit under ulimit -f.
+d=$work/disk_full; rm -rf "$d"; cp -r "$work/cut" "$d"; cp "$d/checkpoint.bin" "$work/previous.bin"
+set +e; (ulimit -f $((size / 1024 / 2)); "$prog" resume "$d" -q > /dev/null 2> "$d.err"); rc=$?; set -e
+[ "$rc" -eq 1 ] && grep -q "cannot write checkpoint .*File too large; the previous checkpoint is kept" "$d.err" \
+  || { echo "FAIL: full disk: exit $rc"; cat "$d.err"; exit 1; }
+cmp -s "$d/checkpoint.bin" "$work/previous.bin" && [ ! -e "$d/checkpoint.bin.tmp" ] \
+  || { echo "FAIL: full disk: the previous checkpoint was not kept"; exit 1; }
+echo "full disk: $(tail -1 "$d.err" | cut -c1-120)"
+passed=$((passed + 1))
+"$prog" resume "$d" -q > /dev/null
+for f in timeseries.csv size_distribution.csv checkpoint.bin; do
+  cmp -s "$work/full/$f" "$d/$f" || { echo "FAIL: after the full disk, $f differs from the uninterrupted run"; exit 1; }
+done
+echo "full disk, then resumed: identical to the uninterrupted run"
+passed=$((passed + 1))
+echo "$passed passed, 0 failed"
