@@ -63,7 +63,10 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    if (e.get_exit_code() == 0) return app.exit(e);  // --help, --version
+    // A command-line error is an input error like any other: one line, exit status 2.
+    fmt::print(stderr, "sonodem: error: {} (see `sonodem --help`)\n", e.what());
+    return 2;
   }
   try {
     if (*run) {

@@ -19,7 +19,7 @@ target_compile_definitions(sonodem_unit PRIVATE SONODEM_SOURCE_DIR="${PROJECT_SO
 # ctest runs two tests at a time on two cores: one OpenMP thread each (the thread-count test sets
 # its own), so that spinning threads of one test do not stall the other.
 set(ONE_THREAD ENVIRONMENT OMP_NUM_THREADS=1)
-gtest_discover_tests(sonodem_unit DISCOVERY_TIMEOUT 60 PROPERTIES ${ONE_THREAD})
+gtest_discover_tests(sonodem_unit DISCOVERY_TIMEOUT 60 PROPERTIES ${ONE_THREAD} LABELS unit)
 
 add_executable(sonodem_validation
   validation/test_table1.cpp
@@ -52,11 +52,20 @@ add_test(NAME cli.no_shell
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/cli_no_shell.sh $<TARGET_FILE:sonodem> ${CMAKE_CURRENT_BINARY_DIR}/cli_no_shell)
 set_tests_properties(cli.no_shell PROPERTIES PASS_REGULAR_EXPRESSION "2 passed, 0 failed" TIMEOUT 120)
 
+# Fuzzing through the real program (tests/fuzz/fuzz_cli.py): 2000 mutated cases, tables, --set
+# values and command lines from a fixed seed; `make fuzz-long` runs more.
+add_test(NAME cli.fuzz COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/fuzz_cli.py $<TARGET_FILE:sonodem>
+         --iterations 2000 --seed 7 --jobs 2)
+set_tests_properties(cli.fuzz PROPERTIES PASS_REGULAR_EXPRESSION "2000 inputs, 0 failures" TIMEOUT 900)
+
 # Volume runs through the program: signals, kill -9, resume; VTK read back by VTK; plots.
 set(FLYASH ${PROJECT_SOURCE_DIR}/examples/flyash/145dB_333_a720.toml)
 add_test(NAME cli.volume_signals_and_resume
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/cli_volume.sh $<TARGET_FILE:sonodem> ${FLYASH} ${CMAKE_CURRENT_BINARY_DIR}/cli_volume)
 set_tests_properties(cli.volume_signals_and_resume PROPERTIES PASS_REGULAR_EXPRESSION "3 passed, 0 failed" TIMEOUT 300)
+add_test(NAME cli.sigkill_five_times
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/cli_sigkill.sh $<TARGET_FILE:sonodem> ${FLYASH} ${CMAKE_CURRENT_BINARY_DIR}/cli_sigkill)
+set_tests_properties(cli.sigkill_five_times PROPERTIES PASS_REGULAR_EXPRESSION "1 passed, 0 failed" TIMEOUT 400)
 add_test(NAME cli.checkpoint_damage
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/cli_checkpoint.sh $<TARGET_FILE:sonodem> ${FLYASH} ${CMAKE_CURRENT_BINARY_DIR}/cli_checkpoint)
 set_tests_properties(cli.checkpoint_damage PROPERTIES PASS_REGULAR_EXPRESSION "11 passed, 0 failed" TIMEOUT 300)

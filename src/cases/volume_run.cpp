@@ -120,7 +120,8 @@ int drive(VolumeRun& run, const VolumeRunOptions& opt) {
     const auto now = std::chrono::steady_clock::now();
     if (std::chrono::duration<double>(now - last_checkpoint).count() >= run.def.run.checkpoint_every) {
       run.checkpoint();
-      last_checkpoint = now;
+      // Counted from the end of the write: a slow disk must not turn every step into a checkpoint.
+      last_checkpoint = std::chrono::steady_clock::now();
     }
   }
   progress.finish();
