@@ -298,9 +298,15 @@ def main():
     ap.add_argument("--seed", type=int, default=7)
     ap.add_argument("--jobs", type=int, default=2)
     ap.add_argument("--timeout", type=float, default=30.0)
+    ap.add_argument("--sanitized", action="store_true", help="an ASan build: memory capped by ASan, not RLIMIT_AS")
     args = ap.parse_args()
     prog = str(Path(args.prog).resolve())
-    limit_child()  # inherited by every run (no preexec_fn: it would make each start slower)
+    if args.sanitized:  # ASan reserves terabytes of address space; it caps the resident size itself
+        os.environ["ASAN_OPTIONS"] = "hard_rss_limit_mb=3072:detect_leaks=0"
+        os.environ["UBSAN_OPTIONS"] = "print_stacktrace=1:halt_on_error=1"
+        resource.setrlimit(resource.RLIMIT_CORE, (0, 0))
+    else:
+        limit_child()  # inherited by every run (no preexec_fn: it would make each start slower)
     prog_keys = keys_of(prog)
     rng = random.Random(args.seed)
     base = Path(tempfile.mkdtemp(prefix="sonodem_fuzz_"))
