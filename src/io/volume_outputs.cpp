@@ -15,7 +15,9 @@ namespace fs = std::filesystem;
 
 namespace {
 std::int64_t stride_of(double interval_s, double dt) {
-  return interval_s > 0.0 ? std::max<std::int64_t>(1, std::llround(interval_s / dt)) : 0;
+  // Clamped before rounding: an interval far beyond the run (1e9 s) must not overflow llround;
+  // 1e15 steps is more than any run (kMaxSteps), so it means "t = 0 and the last step only".
+  return interval_s > 0.0 ? std::max<std::int64_t>(1, std::llround(std::min(interval_s / dt, 1e15))) : 0;
 }
 bool due(std::int64_t step, std::int64_t stride, std::int64_t total) {
   return stride > 0 && (step % stride == 0 || step == total);
