@@ -32,6 +32,7 @@ find_package(CLI11 REQUIRED)
 find_package(tomlplusplus REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(ZLIB REQUIRED)  # CRC-32 of checkpoints
 
 option(SONODEM_NATIVE "Compile for this machine's vector units (-march=native)" ON)
 add_compile_options(-Wall -Wextra -Wpedantic -fno-math-errno)
@@ -57,6 +58,7 @@ add_library(sonodem_core
   src/core/simulation.cpp
   src/io/csv.cpp
   src/io/case_def.cpp
+  src/io/case_limits.cpp
   src/io/volume_outputs.cpp
   src/io/checkpoint.cpp
   src/io/run_info.cpp
@@ -79,7 +81,7 @@ target_include_directories(sonodem_core PUBLIC src)
 # The wake kernel needs glibc's vector exp (libmvec), which GCC only calls under -ffast-math.
 # The file avoids infinities and NaNs on purpose; reductions run in a fixed order per particle.
 set_source_files_properties(src/physics/wake.cpp src/physics/radiation_viscous_kernel.cpp PROPERTIES COMPILE_OPTIONS "-ffast-math")
-target_link_libraries(sonodem_core PUBLIC fmt::fmt OpenMP::OpenMP_CXX Eigen3::Eigen PRIVATE nlohmann_json::nlohmann_json)
+target_link_libraries(sonodem_core PUBLIC fmt::fmt OpenMP::OpenMP_CXX Eigen3::Eigen PRIVATE nlohmann_json::nlohmann_json ZLIB::ZLIB)
 # Eigen serves the streaming solver's small products, where threads only cost; the streaming
 # wake loads its table from data/ in the source tree.
 target_compile_definitions(sonodem_core PUBLIC SONODEM_VERSION="${PROJECT_VERSION}" EIGEN_DONT_PARALLELIZE

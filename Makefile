@@ -1,6 +1,6 @@
 # The two entry points of the README: `make run` (main job) and `make test` (whole suite);
 # `make python` installs the sonodem Python package for Debian's /usr/bin/python3.
-.PHONY: deps build run test bench python python-uninstall validate-streaming validate-averaged clean
+.PHONY: deps build run test bench python python-uninstall validate-streaming validate-averaged test-asan fuzz-long clean
 
 deps:
 	@./scripts/install-deps.sh
@@ -29,6 +29,16 @@ python-uninstall:
 validate-streaming: build
 	./build/tests/sonodem_streaming_validation
 
+# The unit tests under AddressSanitizer and UndefinedBehaviorSanitizer (CI runs this too).
+test-asan: deps
+	cmake --preset asan
+	cmake --build --preset asan -j 2
+	ctest --preset asan
+
+# The fuzzer of the test suite with 20000 inputs and another seed (about ten times as long).
+fuzz-long: build
+	/usr/bin/python3 tests/fuzz/fuzz_cli.py build/sonodem --iterations 20000 --seed 11 --jobs 2
+
 bench: build
 	./build/bench/sonodem_bench
 
@@ -39,4 +49,4 @@ validate-averaged: build
 	./bench/averaged_vs_resolved.sh build/sonodem 0.2 paper
 
 clean:
-	rm -rf build build-debug out
+	rm -rf build build-asan out

@@ -2,12 +2,15 @@
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include <csignal>
 #include <cstdio>
 
 #include "apps/commands.hpp"
 #include "io/case_def.hpp"
 
 int main(int argc, char** argv) {
+  // A file over `ulimit -f` is then a write error that is reported, not a silent death.
+  std::signal(SIGXFSZ, SIG_IGN);
   using namespace sonodem::app;
   namespace fs = std::filesystem;
   CLI::App app{"sonodem: discrete element simulation of acoustic agglomeration (MODEL.md)"};
@@ -72,7 +75,10 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    if (e.get_exit_code() == 0) return app.exit(e);  // --help, --version
+    // A command-line error is an input error like any other: one line, exit status 2.
+    fmt::print(stderr, "sonodem: error: {} (see `sonodem --help`)\n", e.what());
+    return 2;
   }
   try {
     if (*run) {

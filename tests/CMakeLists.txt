@@ -9,6 +9,7 @@ add_executable(sonodem_unit
   unit/test_contact.cpp
   unit/test_integrators.cpp
   unit/test_config.cpp
+  unit/test_input_limits.cpp
   unit/test_stats.cpp
   unit/test_volume.cpp
   unit/test_streaming.cpp
@@ -21,7 +22,7 @@ target_compile_definitions(sonodem_unit PRIVATE SONODEM_SOURCE_DIR="${PROJECT_SO
 # ctest runs two tests at a time on two cores: one OpenMP thread each (the thread-count test sets
 # its own), so that spinning threads of one test do not stall the other.
 set(ONE_THREAD ENVIRONMENT OMP_NUM_THREADS=1)
-gtest_discover_tests(sonodem_unit DISCOVERY_TIMEOUT 60 PROPERTIES ${ONE_THREAD})
+gtest_discover_tests(sonodem_unit DISCOVERY_TIMEOUT 60 PROPERTIES ${ONE_THREAD} LABELS unit)
 
 add_executable(sonodem_validation
   validation/test_table1.cpp
@@ -67,11 +68,28 @@ add_test(NAME cli.pairs_batch
   COMMAND ${CMAKE_COMMAND} -DPROG=$<TARGET_FILE:sonodem> -DCASE=${EX} -DTABLE=${PROJECT_SOURCE_DIR}/examples/gonzalez2003/table1.csv
           -DOUT=${CMAKE_CURRENT_BINARY_DIR}/pairs_out.csv -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_pairs.cmake)
 
+# No shell: output paths with quotes, spaces, $ and non-ASCII characters; plot failures reported.
+add_test(NAME cli.no_shell
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/cli_no_shell.sh $<TARGET_FILE:sonodem> ${CMAKE_CURRENT_BINARY_DIR}/cli_no_shell)
+set_tests_properties(cli.no_shell PROPERTIES PASS_REGULAR_EXPRESSION "2 passed, 0 failed" TIMEOUT 120)
+
+# Fuzzing through the real program (tests/fuzz/fuzz_cli.py): 2000 mutated cases, tables, --set
+# values and command lines from a fixed seed; `make fuzz-long` runs more.
+add_test(NAME cli.fuzz COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/fuzz_cli.py $<TARGET_FILE:sonodem>
+         --iterations 2000 --seed 7 --jobs 2)
+set_tests_properties(cli.fuzz PROPERTIES PASS_REGULAR_EXPRESSION "2000 inputs, 0 failures" TIMEOUT 900)
+
 # Volume runs through the program: signals, kill -9, resume; VTK read back by VTK; plots.
 set(FLYASH ${PROJECT_SOURCE_DIR}/examples/flyash/145dB_333_a720.toml)
 add_test(NAME cli.volume_signals_and_resume
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/cli_volume.sh $<TARGET_FILE:sonodem> ${FLYASH} ${CMAKE_CURRENT_BINARY_DIR}/cli_volume)
 set_tests_properties(cli.volume_signals_and_resume PROPERTIES PASS_REGULAR_EXPRESSION "3 passed, 0 failed" TIMEOUT 300)
+add_test(NAME cli.sigkill_five_times
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/cli_sigkill.sh $<TARGET_FILE:sonodem> ${FLYASH} ${CMAKE_CURRENT_BINARY_DIR}/cli_sigkill)
+set_tests_properties(cli.sigkill_five_times PROPERTIES PASS_REGULAR_EXPRESSION "1 passed, 0 failed" TIMEOUT 400)
+add_test(NAME cli.checkpoint_damage
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/cli_checkpoint.sh $<TARGET_FILE:sonodem> ${FLYASH} ${CMAKE_CURRENT_BINARY_DIR}/cli_checkpoint)
+set_tests_properties(cli.checkpoint_damage PROPERTIES PASS_REGULAR_EXPRESSION "11 passed, 0 failed" TIMEOUT 300)
 add_test(NAME cli.volume_outputs_run
   COMMAND sonodem run ${FLYASH} -q -o ${CMAKE_CURRENT_BINARY_DIR}/vtk_run --set run.t_end=0.004 --set output.vtk_interval=0.001
           --set output.interval=0.001 --set volume.count=300)

@@ -82,7 +82,8 @@ void VolumeRun::step() {
   const auto now = std::chrono::steady_clock::now();
   if (std::chrono::duration<double>(now - last_checkpoint_).count() >= def_.run.checkpoint_every) {
     checkpoint();
-    last_checkpoint_ = now;
+    // Counted from the end of the write: a slow disk must not turn every step into a checkpoint.
+    last_checkpoint_ = std::chrono::steady_clock::now();
   }
 }
 
