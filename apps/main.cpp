@@ -13,7 +13,7 @@ int main(int argc, char** argv) {
   std::signal(SIGXFSZ, SIG_IGN);
   using namespace sonodem::app;
   namespace fs = std::filesystem;
-  CLI::App app{"sonodem: discrete element simulation of acoustic agglomeration (MODEL.md)"};
+  CLI::App app{"sonodem: discrete element simulation of acoustic agglomeration (docs/model.md)"};
   app.set_version_flag("--version", std::string("sonodem ") + SONODEM_VERSION);
   app.require_subcommand(1);
 

@@ -44,7 +44,7 @@ Polar polar(const Vec3& w, double theta) {
   return {w.x * c + w.z * s, -w.x * s + w.z * c};
 }
 
-// The quasi-steady wake of MODEL.md 5.1 averaged over one period at fixed points, with the
+// The quasi-steady wake of docs/model.md 5.1 averaged over one period at fixed points, with the
 // lone-particle slip U(t) = Re(S exp(-i omega t)) e_x (64 phases).
 Vec3 quasi_steady_mean(const Vec3& r, const StreamingSource& s, double radius_m, const Drag& drag, double sigma) {
   Vec3 sum;

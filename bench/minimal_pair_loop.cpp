@@ -18,7 +18,7 @@ constexpr double R = 4e-6, rho = 2400.0, u0 = 0.44, sigma = -1.0;
 
 struct P { double x, z, vx, vz; };
 
-// Wake of source j (slip ux, uz) at separation (dx, dz), MODEL.md section 5, in the x-z plane.
+// Wake of source j (slip ux, uz) at separation (dx, dz), docs/model.md section 5, in the x-z plane.
 void wake(double dx, double dz, double ux, double uz, double& wx, double& wz) {
   const double s = std::sqrt(ux * ux + uz * uz), r = std::sqrt(dx * dx + dz * dz);
   const double k = s / (2 * nu), a0 = 1.5 * nu * R * (1 + 3 * R * s / (8 * nu));

@@ -37,7 +37,7 @@ class PairRun(NamedTuple):
 
 
 def run_pair(case):
-    """Runs one pair case until first contact or run.t_end (MODEL.md 9)."""
+    """Runs one pair case until first contact or run.t_end (docs/model.md 9)."""
     if case.type != "pair":
         raise _sonodem.ConfigError('run_pair needs a pair case: case.type = "pair"')
     met, t_agg, steps, final_sep, rows = _sonodem.run_pair(case)

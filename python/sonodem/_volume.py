@@ -1,4 +1,4 @@
-"""Volume runs (MODEL.md 10) from Python, in the run directories of `sonodem run` and
+"""Volume runs (docs/model.md 10) from Python, in the run directories of `sonodem run` and
 `sonodem resume`: a run started here resumes with `sonodem resume DIR` and the reverse."""
 import math
 import os

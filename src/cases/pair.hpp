@@ -1,5 +1,5 @@
 #pragma once
-// The two-particle agglomeration experiment (MODEL.md section 9).
+// The two-particle agglomeration experiment (docs/model.md section 9).
 #include <cstdint>
 #include <functional>
 #include <optional>

@@ -18,7 +18,7 @@ IntegratorKind integrator_kind(const CaseDef& def);
 std::unique_ptr<Integrator> make_integrator(const CaseDef& def, const PhysicsSet& physics, double max_step_drift_m = 0.0);
 TangentialConvention tangential_convention(const CaseDef& def);
 
-// Initial velocity of a lone particle on its periodic steady state at t = 0 (MODEL.md 9, 10):
+// Initial velocity of a lone particle on its periodic steady state at t = 0 (docs/model.md 9, 10):
 // the integrated velocity v_int (in prescribed mode the deviation, which starts with settling only).
 Vec3 initial_velocity(const PhysicsSet& physics, double radius_m, double density_kg_m3);
 

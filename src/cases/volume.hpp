@@ -1,5 +1,5 @@
 #pragma once
-// The 3D representative volume (MODEL.md section 10): a cubic periodic box of lognormal
+// The 3D representative volume (docs/model.md section 10): a cubic periodic box of lognormal
 // particles, sized from N and N0, with wake cutoff r_c = a R_pm.
 #include "core/simulation.hpp"
 #include "io/case_def.hpp"

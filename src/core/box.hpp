@@ -13,7 +13,7 @@ struct Box {
   static Box open() { return {}; }
   static Box cube(double edge_m) { return {true, edge_m}; }
 
-  // Minimum-image separation vector (MODEL.md section 8).
+  // Minimum-image separation vector (docs/model.md section 8).
   Vec3 minimum_image(Vec3 d) const {
     if (!periodic) return d;
     d.x -= edge * std::nearbyint(d.x / edge);

@@ -9,7 +9,7 @@
 
 namespace sonodem {
 
-// MODEL.md 8: closest approach of the straight relative path d0 -> d1 [m] against R_i + R_j [m].
+// docs/model.md 8: closest approach of the straight relative path d0 -> d1 [m] against R_i + R_j [m].
 bool swept_contact(const Vec3& d0, const Vec3& d1, double contact_distance) {
   const Vec3 delta = d1 - d0;
   const double dd = dot(delta, delta);
@@ -151,7 +151,7 @@ std::uint32_t find_root(std::vector<std::uint32_t>& parent, std::uint32_t a) {
 }
 }  // namespace
 
-// MODEL.md 8: each cluster becomes one sphere, m and V summed, R = (3V/4pi)^(1/3) [m], centre of
+// docs/model.md 8: each cluster becomes one sphere, m and V summed, R = (3V/4pi)^(1/3) [m], centre of
 // mass over minimum-image vectors, velocity = momentum / mass [m/s], lowest persistent id kept.
 std::vector<MergeEvent> merge_clusters(Particles& p, const Box& box, const std::vector<ContactPair>& pairs,
                                        MergeMap* map) {

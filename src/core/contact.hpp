@@ -1,5 +1,5 @@
 #pragma once
-// Contact detection along the step and merging (MODEL.md section 8).
+// Contact detection along the step and merging (docs/model.md section 8).
 #include <cstdint>
 #include <vector>
 

@@ -10,7 +10,7 @@ void Rates::resize(std::size_t n) {
   for (auto* v : {&ux, &uy, &uz, &beta, &ax, &ay, &az}) v->assign(n, 0.0);
 }
 
-// MODEL.md 7, "exponential": exact solution over dt [s] of dv/dt = beta (u* - v) + a_ext.
+// docs/model.md 7, "exponential": exact solution over dt [s] of dv/dt = beta (u* - v) + a_ext.
 void exponential_step(Particles& p, const Rates& r, double dt, double frame_dx) {
   const std::size_t n = p.size();
   for (std::size_t i = 0; i < n; ++i) {
@@ -29,7 +29,7 @@ void exponential_step(Particles& p, const Rates& r, double dt, double frame_dx) 
   }
 }
 
-// MODEL.md 7, "verlet": v += h a(x, v), a = beta (u* - v) + a_ext [m/s^2], h [s].
+// docs/model.md 7, "verlet": v += h a(x, v), a = beta (u* - v) + a_ext [m/s^2], h [s].
 void verlet_kick(Particles& p, const Rates& r, double h) {
   for (std::size_t i = 0; i < p.size(); ++i) {
     p.vx[i] += h * (r.beta[i] * (r.ux[i] - p.vx[i]) + r.ax[i]);
@@ -52,11 +52,11 @@ double frame_displacement(const Simulation& sim, double t, double dt) {  // [m]
   return q != 0.0 ? q * sim.physics().field.displacement(t, t + dt) : 0.0;
 }
 
-// Shared by the resolved schemes: contacts along the straight path of the step (MODEL.md 8).
+// Shared by the resolved schemes: contacts along the straight path of the step (docs/model.md 8).
 class ResolvedIntegrator : public Integrator {
  public:
   std::vector<ContactPair> contacts(const Simulation& sim, double* first_contact_s) override {
-    *first_contact_s = sim.time();  // the end of the step of first contact (MODEL.md 9)
+    *first_contact_s = sim.time();  // the end of the step of first contact (docs/model.md 9)
     return find_swept_contacts(sim.step_start(), sim.particles(), sim.box(), sim.contact_candidates());
   }
 };
@@ -69,7 +69,7 @@ class ExponentialIntegrator final : public ResolvedIntegrator {
     sim.update_neighbours();  // may wrap and reorder the particles: before the start is captured
     sim.capture_step_start();
     const double frame_dx = frame_displacement(sim, t, dt);
-    // Rates from the start-of-step state with u_ac at mid-step (MODEL.md section 7).
+    // Rates from the start-of-step state with u_ac at mid-step (docs/model.md section 7).
     const Rates& rates = sim.evaluate_rates(t + 0.5 * dt);
     PhaseTimer timer(sim.mutable_phase_times(), PhaseTimes::integrate);
     exponential_step(sim.mutable_particles(), rates, dt, frame_dx);

@@ -1,5 +1,5 @@
 #pragma once
-// Time integrators (MODEL.md section 7). Every scheme is a type behind the Integrator interface,
+// Time integrators (docs/model.md section 7). Every scheme is a type behind the Integrator interface,
 // chosen once when the simulation is set up; Simulation::step only calls it.
 //
 // The resolved schemes work on the integrated velocity v_int and on per-particle rates frozen at
@@ -54,7 +54,7 @@ void exponential_step(Particles& p, const Rates& r, double dt, double frame_dx);
 void verlet_kick(Particles& p, const Rates& r, double h);
 void verlet_drift(Particles& p, double dt, double frame_dx);
 
-// Largest stable velocity-Verlet step for relaxation time tau_min: dt < 2 tau_min (MODEL.md 7).
+// Largest stable velocity-Verlet step for relaxation time tau_min: dt < 2 tau_min (docs/model.md 7).
 inline double verlet_max_dt(double tau_min_s) { return 2.0 * tau_min_s; }
 
 }  // namespace sonodem

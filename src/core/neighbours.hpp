@@ -3,7 +3,7 @@
 // begin(i) .. end(i)-1, each a particle index j and the shift of the periodic image of j that is
 // used, so that r_ij = x_i - (x_j + shift). A particle may appear several times with different
 // shifts (all images within the cutoff), and i may be its own partner at a nonzero shift
-// (MODEL.md section 5). Effects gather over these lists; builders sort the particles in space
+// (docs/model.md section 5). Effects gather over these lists; builders sort the particles in space
 // so that the partners of i lie close together in memory.
 #include <cstdint>
 #include <iosfwd>

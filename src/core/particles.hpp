@@ -11,7 +11,7 @@ namespace sonodem {
 struct Particles {
   std::vector<double> x, y, z;     // position [m]
   // Integrated velocity [m/s]: the particle velocity in "dynamic" entrainment, the deviation v'
-  // from the imposed oscillation q_p u_ac in "prescribed" entrainment (MODEL.md section 4).
+  // from the imposed oscillation q_p u_ac in "prescribed" entrainment (docs/model.md section 4).
   std::vector<double> vx, vy, vz;
   std::vector<double> radius;      // R [m]
   std::vector<double> density;     // rho_p [kg/m^3]

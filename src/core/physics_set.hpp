@@ -1,6 +1,6 @@
 #pragma once
 // Everything the simulation loop needs to know about the physics: the gas, the acoustic field,
-// the drag law, the entrainment mode and the list of additive effects (MODEL.md sections 2-6).
+// the drag law, the entrainment mode and the list of additive effects (docs/model.md sections 2-6).
 #include "physics/acoustic_field.hpp"
 #include "physics/body_forces.hpp"
 #include "physics/drag.hpp"
@@ -10,7 +10,7 @@ namespace sonodem {
 
 enum class EntrainmentMode { dynamic, prescribed };
 
-// MODEL.md section 4, "Entrainment". The integrated velocity is v_int = v - q u_ac with q = 0 in
+// docs/model.md section 4, "Entrainment". The integrated velocity is v_int = v - q u_ac with q = 0 in
 // dynamic and q = q_p in prescribed mode. The slip that sets the drag coefficient and the wake is
 // (1 - q) u_ac + w - v_int; the gas velocity that v_int relaxes toward is u_ac + w in dynamic
 // mode and w alone in prescribed mode (only the deviation from the imposed motion is integrated).

@@ -59,7 +59,7 @@ const Rates& Simulation::evaluate_rates(double t_field) {
   const double u = physics_.field.velocity(t_field);  // u_ac along e_x [m/s]
   const double q = physics_.entrainment.frame_factor();
   slip_x_.resize(n); slip_y_.resize(n); slip_z_.resize(n);
-  // Slip relative to the unperturbed field, (1 - q) u_ac - v_int (MODEL.md sections 4 and 5).
+  // Slip relative to the unperturbed field, (1 - q) u_ac - v_int (docs/model.md sections 4 and 5).
   for (std::size_t j = 0; j < n; ++j) {
     slip_x_[j] = (1.0 - q) * u - p.vx[j];
     slip_y_[j] = -p.vy[j];
@@ -104,7 +104,7 @@ void Simulation::resolve_contacts() {
     auto pairs = integrator_->contacts(*this, &first_contact);
     if (!pairs.empty()) contact_time_ = first_contact;
     MergeMap map;
-    // A merged sphere can overlap a third particle: repeat until no overlap is left (MODEL.md 8).
+    // A merged sphere can overlap a third particle: repeat until no overlap is left (docs/model.md 8).
     while (!pairs.empty()) {
       auto merged = merge_clusters(particles_, box_, pairs, &map);
       strategy_->after_merge(particles_, box_, neighbours_, map);

@@ -1,5 +1,5 @@
 #pragma once
-// The simulation loop (MODEL.md sections 3, 7 and 8), shared by every scenario: evaluate the
+// The simulation loop (docs/model.md sections 3, 7 and 8), shared by every scenario: evaluate the
 // effects, integrate one step, detect contacts along the step, merge, notify observers.
 #include <array>
 #include <climits>

@@ -43,7 +43,7 @@ struct EntrainmentDef {
 
 struct WakeDef {
   bool enabled = true;
-  std::string model = "quasi_steady";  // "quasi_steady" (MODEL.md 5.1) | "streaming" (5.2)
+  std::string model = "quasi_steady";  // "quasi_steady" (docs/model.md 5.1) | "streaming" (5.2)
   bool first_order = true;             // streaming model: include the oscillating part u1
   std::string tangential = "paper";  // "paper" (sigma = -1) | "oseen" (sigma = +1)
   double cutoff = 0.0;               // r_c [m]; 0 = no cutoff
@@ -161,7 +161,7 @@ inline constexpr double kMaxSteps = 1e10;
 inline constexpr double kMaxOutputRows = 1e8;
 inline constexpr double kMaxSnapshots = 1e5;
 void check_limits(const CaseDef& def);
-// Refuses a velocity-Verlet step that is unstable for the smallest particle (MODEL.md 7).
+// Refuses a velocity-Verlet step that is unstable for the smallest particle (docs/model.md 7).
 void check_verlet_step(const CaseDef& def, double smallest_radius_m, double density_kg_m3);
 // One tick of the clock [s]: dt = 1 / (f n) for the resolved schemes, the period 1 / f for the
 // averaged one (its steps are whole periods).

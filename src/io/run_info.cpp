@@ -23,7 +23,7 @@ void write_run_json(const std::filesystem::path& file, const CaseDef& def, const
   const json doc = {
       {"program", "sonodem"},
       {"version", SONODEM_VERSION},
-      {"model", "MODEL.md (Maknickas, Markauskas and Kacianauskas 2016, as specified)"},
+      {"model", "docs/model.md (Maknickas, Markauskas and Kacianauskas 2016, as specified)"},
       {"conventions",
        {{"wake.tangential", def.wake.tangential},
         {"drag.law", def.drag.law},

@@ -4,7 +4,7 @@
 
 namespace sonodem {
 
-// MODEL.md 2: p_rms = 20 uPa 10^(SPL/20) [Pa], U0 = sqrt(2) p_rms / (rho_g c) [m/s].
+// docs/model.md 2: p_rms = 20 uPa 10^(SPL/20) [Pa], U0 = sqrt(2) p_rms / (rho_g c) [m/s].
 double velocity_amplitude_from_spl(double spl_db, const Gas& gas) {
   const double p_rms = 20e-6 * std::pow(10.0, spl_db / 20.0);  // [Pa]
   return std::sqrt(2.0) * p_rms / (gas.density * gas.sound_speed);
@@ -22,7 +22,7 @@ AcousticField::AcousticField(const AcousticParams& p, const Gas& gas) : params_(
   }
 }
 
-// MODEL.md 2, long-wavelength form: u_ac(t) = A sin(omega t + phi0) [m/s], t in s.
+// docs/model.md 2, long-wavelength form: u_ac(t) = A sin(omega t + phi0) [m/s], t in s.
 double AcousticField::velocity(double t) const { return amplitude_ * std::sin(omega_ * t + phase_); }
 
 double AcousticField::displacement(double t0, double t1) const {

@@ -1,5 +1,5 @@
 #pragma once
-// Acoustic field (MODEL.md section 2), in the long-wavelength form: evaluated at one reference
+// Acoustic field (docs/model.md section 2), in the long-wavelength form: evaluated at one reference
 // position x0 for all particles, u_ac(t) = A sin(omega t + phi0) e_x.
 //   travelling wave: A = U0,             phi0 = -k_a x0
 //   standing wave:   A = U0 cos(k_a x0), phi0 = 0       (velocity antinode at x = 0)
@@ -35,7 +35,7 @@ class AcousticField {
   // Exact integral of the gas velocity over [t0, t1] [m].
   double displacement(double t0, double t1) const;
   // Velocity of a lone Stokes particle of relaxation time tau on its periodic steady state at t:
-  // A q sin(omega t + phi0 - atan(omega tau)), q = 1/sqrt(1 + (omega tau)^2) (MODEL.md 4, 9).
+  // A q sin(omega t + phi0 - atan(omega tau)), q = 1/sqrt(1 + (omega tau)^2) (docs/model.md 4, 9).
   double lone_particle_velocity(double t, double tau_s) const;
 
  private:

@@ -1,5 +1,5 @@
 #pragma once
-// Gravity and buoyancy (MODEL.md section 3): F_g = -m g e_z, F_b = +rho_g V g e_z.
+// Gravity and buoyancy (docs/model.md section 3): F_g = -m g e_z, F_b = +rho_g V g e_z.
 #include "physics/effect.hpp"
 
 namespace sonodem {

@@ -1,5 +1,5 @@
 #pragma once
-// Drag laws (MODEL.md section 4, paper Eqs. 2 and 7): F_d = C s with
+// Drag laws (docs/model.md section 4, paper Eqs. 2 and 7): F_d = C s with
 //   Stokes: C = 6 pi eta R
 //   Oseen:  C = 6 pi eta R (1 + 3 Re / 16),  Re = 2 R |s| / nu
 #include "physics/gas.hpp"

@@ -1,5 +1,5 @@
 #pragma once
-// The one interface behind which every additive physical effect sits (MODEL.md sections 3-6).
+// The one interface behind which every additive physical effect sits (docs/model.md sections 3-6).
 // An effect adds, for every particle i, either a gas-velocity perturbation at i (a "flow"
 // effect: the acoustic wake) or a force on i (gravity, buoyancy, mutual radiation pressure).
 // The simulation loop calls each registered effect once per force evaluation; the loops over
@@ -27,7 +27,7 @@ struct EffectContext {
   const AcousticField& field;
   double t_field;  // time at which u_ac is evaluated [s]
   double u_ac;     // u_ac(t_field) along e_x [m/s]
-  // Slip U_j of each particle relative to the unperturbed acoustic field [m/s] (MODEL.md 5).
+  // Slip U_j of each particle relative to the unperturbed acoustic field [m/s] (docs/model.md 5).
   const std::vector<double>& slip_x;
   const std::vector<double>& slip_y;
   const std::vector<double>& slip_z;

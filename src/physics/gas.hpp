@@ -1,5 +1,5 @@
 #pragma once
-// Materials (MODEL.md section 1): the carrier gas and the particle relaxation time.
+// Materials (docs/model.md section 1): the carrier gas and the particle relaxation time.
 #include "core/vec3.hpp"
 
 namespace sonodem {
@@ -12,12 +12,12 @@ struct Gas {
   double kinematic_viscosity() const { return viscosity / density; }  // nu [m^2/s]
 };
 
-// Stokes relaxation time tau = 2 rho_p R^2 / (9 eta) [s] (MODEL.md section 1).
+// Stokes relaxation time tau = 2 rho_p R^2 / (9 eta) [s] (docs/model.md section 1).
 inline double relaxation_time(double radius_m, double density_kg_m3, const Gas& gas) {
   return 2.0 * density_kg_m3 * radius_m * radius_m / (9.0 * gas.viscosity);
 }
 
-// Terminal settling speed tau g (1 - rho_g / rho_p) [m/s] (MODEL.md sections 9 and 11).
+// Terminal settling speed tau g (1 - rho_g / rho_p) [m/s] (docs/model.md sections 9 and 11).
 inline double settling_speed(double radius_m, double density_kg_m3, const Gas& gas, double g_m_s2) {
   return relaxation_time(radius_m, density_kg_m3, gas) * g_m_s2 * (1.0 - gas.density / density_kg_m3);
 }

@@ -52,7 +52,7 @@ PeriodicStates::PeriodicStates(const PhysicsSet& ps, int harmonics)
       harmonics_(harmonics) {}
 
 double PeriodicStates::body_acceleration(double density) const {
-  double a_z = 0.0;  // MODEL.md 3: -g + (rho_g / rho_p) g [m/s^2]
+  double a_z = 0.0;  // docs/model.md 3: -g + (rho_g / rho_p) g [m/s^2]
   if (body_.gravity) a_z -= body_.g;
   if (body_.buoyancy) a_z += gas_.density / density * body_.g;
   return a_z;
@@ -65,7 +65,7 @@ const PeriodicState& PeriodicStates::get(double radius, double density) {
   return it->second;
 }
 
-// MODEL.md 4 and 9: the lone Stokes particle, exactly.
+// docs/model.md 4 and 9: the lone Stokes particle, exactly.
 PeriodicState PeriodicStates::stokes(double radius, double density) const {
   PeriodicState s;
   s.omega = field_.omega();

@@ -1,5 +1,5 @@
 #pragma once
-// The periodic state of a lone particle in the acoustic field (MODEL.md sections 3, 4 and 9): the
+// The periodic state of a lone particle in the acoustic field (docs/model.md sections 3, 4 and 9): the
 // motion a particle settles into when nothing but the sound, the drag and the body forces act on
 // it. The period-averaged integrator (docs/averaged.md) takes each particle's fast oscillation
 // from here and integrates only the slow deviation from it.

@@ -46,7 +46,7 @@ struct WakeRowData {
   double rc2, sigma;
 };
 
-// The wake at particle i from its partners kb .. ke-1 (MODEL.md section 5); returns the number of
+// The wake at particle i from its partners kb .. ke-1 (docs/model.md section 5); returns the number of
 // pairs within the cutoff. The loop runs to a whole number of 8-lane vectors, reading into the
 // list's padding and masking those lanes off, so that no scalar remainder (with scalar exp) runs. A plain function over restrict pointers: as a lambda over captured
 // pointers GCC vectorises it with per-lane address arithmetic and runs it four times slower.

@@ -1,5 +1,5 @@
 #pragma once
-// Acoustic wake (MODEL.md section 5, paper Eqs. 13-16): particle j, slipping with U_j relative
+// Acoustic wake (docs/model.md section 5, paper Eqs. 13-16): particle j, slipping with U_j relative
 // to the unperturbed gas, carries an Oseen far field that perturbs the gas velocity at i:
 //
 //   r = x_i - x_j, e_U = U_j/|U_j|, cos_t = e_r . e_U, k = |U_j|/(2 nu)
@@ -21,7 +21,7 @@ enum class TangentialConvention { paper, oseen };
 
 inline double tangential_sign(TangentialConvention c) { return c == TangentialConvention::oseen ? 1.0 : -1.0; }
 
-// Below this slip speed [m/s] a particle carries no wake (MODEL.md section 5).
+// Below this slip speed [m/s] a particle carries no wake (docs/model.md section 5).
 inline constexpr double kMinWakeSlip = 1e-12;
 
 // What the far field needs of the source particle j.

@@ -1,5 +1,5 @@
 #pragma once
-// AVX-512 row kernel of the wake (MODEL.md section 5), used where the compiler targets AVX-512F
+// AVX-512 row kernel of the wake (docs/model.md section 5), used where the compiler targets AVX-512F
 // and DQ. Each source is one 64-byte record {x, y, z, e_Ux, e_Uy, e_Uz, k, A0}: eight partners are
 // eight aligned loads and an 8x8 transpose in registers instead of eight gathers, and exp is
 // evaluated inline (no call that spills every vector register). Same formulas and masking as

@@ -54,7 +54,7 @@ def test_pairs_errors_name_row_and_column():
     case = sonodem.Case.load(str(PAIRS_TOML))
     with pytest.raises(ValueError, match="missing column 'theta_deg'"):
         sonodem.pairs(case, {"f_hz": [700], "r_um": [100]})
-    with pytest.raises(ValueError, match=r"data row 2 \(column r_um\): pair.separation"):
+    with pytest.raises(ValueError, match=r"data row 2 \(.*r_um = 1.*\): pair.separation"):
         sonodem.pairs(case, {"f_hz": [700, 700], "r_um": [100, 1], "theta_deg": [0, 0]})
 
 

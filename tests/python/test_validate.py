@@ -18,7 +18,7 @@ def test_validate_takes_a_case_and_a_frame():
     table = pd.read_csv(TABLE1).head(3)
     out = sonodem.validate(sonodem.Case.load(str(PAIRS_TOML)), table)
     assert len(out) == 3
-    # The paper convention reproduces MODEL.md's own times (t_spec_ms, 2 decimals) on these rows.
+    # The paper convention reproduces docs/model.md's own times (t_spec_ms, 2 decimals) on these rows.
     assert ((out["t_sonodem_paper_ms"] - out["t_spec_ms"]).abs() < 0.01 * out["t_spec_ms"]).all()
     assert (out["t_sonodem_oseen_ms"] != out["t_sonodem_paper_ms"]).any()
     # the third experiment: the viscous radiation pressure reproduces t_spec_mpre_ms

@@ -1,4 +1,4 @@
-// MODEL.md section 2 and 11: SPL to U0, and the long-wavelength field.
+// docs/model.md section 2 and 11: SPL to U0, and the long-wavelength field.
 #include <gtest/gtest.h>
 
 #include "physics/acoustic_field.hpp"

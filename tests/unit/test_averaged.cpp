@@ -50,7 +50,7 @@ TEST(PeriodicState, StokesIsTheAnalyticLoneParticle) {
 
 TEST(PeriodicState, OseenStateIsPeriodicUnderTheResolvedScheme) {
   // A lone particle started on the computed Oseen state stays on it under the resolved scheme at
-  // a fine step (MODEL.md 4): the state is the nonlinear periodic solution, not the Stokes one.
+  // a fine step (docs/model.md 4): the state is the nonlinear periodic solution, not the Stokes one.
   const PhysicsSet ps = with_gravity(bare_physics(700.0, 0.44, DragLaw::oseen));
   PeriodicStates states(ps);
   const PeriodicState& s = states.get(4e-6, 2400.0);

@@ -1,4 +1,4 @@
-// MODEL.md section 8: contact along the step, and merging that conserves mass, volume and
+// docs/model.md section 8: contact along the step, and merging that conserves mass, volume and
 // momentum.
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-// MODEL.md section 7: the exponential and velocity-Verlet schemes converge to each other as the
+// docs/model.md section 7: the exponential and velocity-Verlet schemes converge to each other as the
 // number of steps per period grows.
 #include <gtest/gtest.h>
 

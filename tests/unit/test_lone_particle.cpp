@@ -1,4 +1,4 @@
-// MODEL.md section 11: a lone Stokes particle oscillates with amplitude ratio
+// docs/model.md section 11: a lone Stokes particle oscillates with amplitude ratio
 // 1/sqrt(1 + (omega tau)^2) and phase lag atan(omega tau), and settles at tau g (1 - rho_g/rho_p).
 #include <gtest/gtest.h>
 
@@ -49,7 +49,7 @@ TEST_P(LoneParticle, AmplitudeRatioAndPhaseLagFromRest) {
 }
 
 TEST_P(LoneParticle, StartsOnItsPeriodicState) {
-  // Started with the formula of MODEL.md section 9, the first period already has the final
+  // Started with the formula of docs/model.md section 9, the first period already has the final
   // amplitude: no transient.
   const double f = 700.0, u0 = 0.44, radius = 4.0e-6, density = 2400.0;
   PhysicsSet ps = bare_physics(f, u0);

@@ -96,7 +96,7 @@ TEST(ViscousRadiation, NearFieldOfIdenticalParticlesStaysFinite) {
       EXPECT_NEAR(radial(v.force(x, d, d), x), expect, 0.6 * ratio * limit_axis + 1e-25) << ratio << " " << theta;
     }
   }
-  // MODEL.md's figure for the pair experiment: 1.18e-11 N on the axis at 1 kHz.
+  // docs/model.md's figure for the pair experiment: 1.18e-11 N on the axis at 1 kHz.
   EXPECT_NEAR(limit_axis, 1.18e-11, 0.005e-11);
 }
 

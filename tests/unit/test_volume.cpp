@@ -1,4 +1,4 @@
-// 3D periodic volumes (MODEL.md sections 5, 8 and 10): neighbour lists against brute force,
+// 3D periodic volumes (docs/model.md sections 5, 8 and 10): neighbour lists against brute force,
 // periodic images, merging in 3D, thread-count independence and resume.
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-// MODEL.md sections 5 and 11: the wake field, its divergence per convention, on-axis and upstream
+// docs/model.md sections 5 and 11: the wake field, its divergence per convention, on-axis and upstream
 // values, and the vectorised gather kernel against the reference form.
 #include <gtest/gtest.h>
 

@@ -75,7 +75,7 @@ TEST(Table1, OseenConventionOnlyAlignedPairsMeet) {
 }
 
 TEST(Table1, PrescribedEntrainmentBracketsThePaperAtLowFrequency) {
-  // MODEL.md 12: at low frequency dynamic entrainment is faster than the paper's DEM, and
+  // docs/model.md 12: at low frequency dynamic entrainment is faster than the paper's DEM, and
   // prescribed entrainment with the table's q_p is on the other side.
   const CsvTable table = read_csv(kTable);
   const auto f = column(table, "f_hz"), paper = column(table, "t_dem_ms");
