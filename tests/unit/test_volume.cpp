@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <fstream>
+#include <functional>
 #include <random>
 #include <sstream>
 #include <tuple>
@@ -62,28 +63,48 @@ TEST_P(VerletAgainstBruteForce, SamePartnersAndImages) {
 
 INSTANTIATE_TEST_SUITE_P(CutoffOverEdge, VerletAgainstBruteForce, ::testing::Values(0.2, 0.45, 0.6, 1.3));
 
-TEST(Volume, WakeSumsWithVerletListEqualBruteForce) {
+namespace {
+// One evaluation of a single effect on 300 random particles, through the Verlet cell strategy or a
+// brute-force list; per particle id either the gas velocity (flow effects) or the acceleration.
+struct ByIdResult {
+  std::vector<std::pair<std::int64_t, Vec3>> by_id;
+  std::uint64_t pairs = 0;
+};
+ByIdResult evaluate_by_id(const Particles& p, double edge, double cutoff, bool verlet, bool forces,
+                          const std::function<std::unique_ptr<Effect>(const PhysicsSet&)>& make_effect) {
+  PhysicsSet ps = bare_physics(1400.0, 1.2, DragLaw::oseen);
+  ps.effects.push_back(make_effect(ps));
+  std::unique_ptr<NeighbourStrategy> strategy;
+  if (verlet) strategy = std::make_unique<VerletCellStrategy>(VerletParams{cutoff, 0.05e-3});
+  Simulation sim(p, Box::cube(edge), std::move(ps), IntegratorKind::exponential, 1e-6, std::move(strategy));
+  if (!verlet) sim.mutable_neighbour_list().build_brute_force(p, Box::cube(edge), cutoff);
+  sim.evaluate(0.0);
+  const Rates& r = sim.rates();
+  ByIdResult out;
+  for (std::size_t i = 0; i < sim.particles().size(); ++i)
+    out.by_id.push_back({sim.particles().id[i], forces ? Vec3{r.ax[i], r.ay[i], r.az[i]} : Vec3{r.ux[i], r.uy[i], r.uz[i]}});
+  std::sort(out.by_id.begin(), out.by_id.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  out.pairs = sim.counters().pair_evaluations;
+  return out;
+}
+
+void expect_verlet_equals_brute_force(std::uint64_t seed, bool forces, double tolerance,
+                                      const std::function<std::unique_ptr<Effect>(const PhysicsSet&)>& make_effect) {
   const double edge = 1e-3, cutoff = 0.6e-3;
-  Particles p = random_particles(300, edge, 5);
-  auto wake_sums = [&](bool verlet) {
-    PhysicsSet ps = bare_physics(1400.0, 1.2, DragLaw::oseen);
-    ps.effects.push_back(std::make_unique<Wake>(WakeParams{TangentialConvention::paper, cutoff}));
-    std::unique_ptr<NeighbourStrategy> strategy;
-    if (verlet) strategy = std::make_unique<VerletCellStrategy>(VerletParams{cutoff, 0.05e-3});
-    Simulation sim(p, Box::cube(edge), std::move(ps), IntegratorKind::exponential, 1e-6, std::move(strategy));
-    if (!verlet) sim.mutable_neighbour_list().build_brute_force(p, Box::cube(edge), cutoff);
-    sim.evaluate(0.0);
-    std::vector<std::pair<std::int64_t, Vec3>> by_id;
-    for (std::size_t i = 0; i < sim.particles().size(); ++i)
-      by_id.push_back({sim.particles().id[i], {sim.rates().ux[i], sim.rates().uy[i], sim.rates().uz[i]}});
-    std::sort(by_id.begin(), by_id.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
-    return std::make_pair(by_id, sim.counters().pair_evaluations);
-  };
-  const auto [fast, fast_pairs] = wake_sums(true);
-  const auto [slow, slow_pairs] = wake_sums(false);
-  EXPECT_EQ(fast_pairs, slow_pairs);
-  for (std::size_t k = 0; k < fast.size(); ++k)
-    EXPECT_NEAR(norm(fast[k].second - slow[k].second), 0.0, 1e-12 * norm(slow[k].second)) << "id " << fast[k].first;
+  const Particles p = random_particles(300, edge, seed);
+  const auto fast = evaluate_by_id(p, edge, cutoff, true, forces, make_effect);
+  const auto slow = evaluate_by_id(p, edge, cutoff, false, forces, make_effect);
+  EXPECT_EQ(fast.pairs, slow.pairs);
+  for (std::size_t k = 0; k < fast.by_id.size(); ++k)
+    EXPECT_NEAR(norm(fast.by_id[k].second - slow.by_id[k].second), 0.0, tolerance * norm(slow.by_id[k].second))
+        << "id " << fast.by_id[k].first;
+}
+}  // namespace
+
+TEST(Volume, WakeSumsWithVerletListEqualBruteForce) {
+  expect_verlet_equals_brute_force(5, false, 1e-12, [](const PhysicsSet&) -> std::unique_ptr<Effect> {
+    return std::make_unique<Wake>(WakeParams{TangentialConvention::paper, 0.6e-3});
+  });
 }
 
 namespace {
@@ -181,25 +202,9 @@ TEST(Volume, RadiationPressureThreadIndependentAndWithinTheCutoff) {
 }
 
 TEST(Volume, RadiationPressureSumsWithVerletListEqualBruteForce) {
-  const double edge = 1e-3, cutoff = 0.6e-3;
-  Particles p = random_particles(300, edge, 9);
-  auto forces = [&](bool verlet) {
-    PhysicsSet ps = bare_physics(1400.0, 1.2, DragLaw::oseen);
-    ps.effects.push_back(make_radiation_pressure("viscous", ps.gas, ps.field.omega(), cutoff));
-    std::unique_ptr<NeighbourStrategy> strategy;
-    if (verlet) strategy = std::make_unique<VerletCellStrategy>(VerletParams{cutoff, 0.05e-3});
-    Simulation sim(p, Box::cube(edge), std::move(ps), IntegratorKind::exponential, 1e-6, std::move(strategy));
-    if (!verlet) sim.mutable_neighbour_list().build_brute_force(p, Box::cube(edge), cutoff);
-    sim.evaluate(0.0);
-    std::vector<std::pair<std::int64_t, Vec3>> by_id;
-    for (std::size_t i = 0; i < sim.particles().size(); ++i)
-      by_id.push_back({sim.particles().id[i], {sim.rates().ax[i], sim.rates().ay[i], sim.rates().az[i]}});
-    std::sort(by_id.begin(), by_id.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
-    return by_id;
-  };
-  const auto fast = forces(true), slow = forces(false);
-  for (std::size_t k = 0; k < fast.size(); ++k)
-    EXPECT_NEAR(norm(fast[k].second - slow[k].second), 0.0, 1e-10 * norm(slow[k].second)) << "id " << fast[k].first;
+  expect_verlet_equals_brute_force(9, true, 1e-10, [](const PhysicsSet& ps) {
+    return make_radiation_pressure("viscous", ps.gas, ps.field.omega(), 0.6e-3);
+  });
 }
 
 TEST(Volume, ResumeEqualsUninterrupted) {
