@@ -18,6 +18,12 @@ find_package(CLI11 REQUIRED)
 find_package(tomlplusplus REQUIRED)
 find_package(nlohmann_json REQUIRED)
 
+# MPI (Debian's OpenMPI): `make mpi` builds build-mpi/sonodem with it; off in the default build.
+option(SONODEM_MPI "Build with MPI: volume runs and ensembles across ranks (docs/mpi.md)" OFF)
+if(SONODEM_MPI)
+  find_package(MPI REQUIRED COMPONENTS CXX)
+endif()
+
 option(SONODEM_NATIVE "Compile for this machine's vector units (-march=native)" ON)
 add_compile_options(-Wall -Wextra -Wpedantic -fno-math-errno)
 if(SONODEM_NATIVE)
@@ -50,7 +56,15 @@ add_library(sonodem_core
   src/io/progress.cpp
   src/cases/stats.cpp
   src/cases/validation.cpp
+  src/cases/ensemble.cpp
+  src/parallel/domain.cpp
+  src/parallel/rank_share.cpp
 )
+if(SONODEM_MPI)
+  target_sources(sonodem_core PRIVATE src/parallel/mpi_comm.cpp)
+  target_link_libraries(sonodem_core PUBLIC MPI::MPI_CXX)
+  target_compile_definitions(sonodem_core PUBLIC SONODEM_MPI=1)
+endif()
 target_include_directories(sonodem_core PUBLIC src)
 # The wake kernel needs glibc's vector exp (libmvec), which GCC only calls under -ffast-math.
 # The file avoids infinities and NaNs on purpose; reductions run in a fixed order per particle.
@@ -65,6 +79,7 @@ add_executable(sonodem
   apps/main.cpp
   apps/commands.cpp
   apps/validate.cpp
+  apps/ensemble.cpp
 )
 target_link_libraries(sonodem PRIVATE sonodem_config sonodem_core CLI11::CLI11)
 target_include_directories(sonodem PRIVATE ${PROJECT_SOURCE_DIR})

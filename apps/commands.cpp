@@ -10,6 +10,7 @@
 #include "cases/volume_run.hpp"
 #include "io/config.hpp"
 #include "io/run_info.hpp"
+#include "parallel/comm.hpp"
 #include "physics/acoustic_field.hpp"
 
 namespace sonodem::app {
@@ -58,15 +59,15 @@ int run_pair_case(const CaseDef& def, const fs::path& out_dir) {
 
 int cmd_run(const fs::path& case_file, const fs::path& out_dir, const CommonOptions& opt) {
   const CaseDef def = load_case(case_file, opt.sets);
-  if (def.is_pair()) return run_pair_case(def, out_dir);
-  return run_volume(def, {out_dir, opt.quiet, opt.interrupt_at_step});
+  if (def.is_pair()) return opt.comm && !opt.comm->root() ? 0 : run_pair_case(def, out_dir);  // one rank
+  return run_volume(def, {out_dir, opt.quiet, opt.interrupt_at_step, opt.comm, opt.bricks});
 }
 
 int cmd_resume(const fs::path& dir, const CommonOptions& opt) {
   if (!fs::exists(dir / "checkpoint.bin"))
     throw ConfigError(fmt::format("'{}' holds no checkpoint.bin: not a volume run directory", dir.string()));
   const CaseDef def = load_case(dir / "case.toml");
-  return resume_volume(def, {dir, opt.quiet, opt.interrupt_at_step});
+  return resume_volume(def, {dir, opt.quiet, opt.interrupt_at_step, opt.comm, opt.bricks});
 }
 
 int cmd_plot(const fs::path& dir) {

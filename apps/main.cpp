@@ -6,15 +6,50 @@
 
 #include "apps/commands.hpp"
 #include "io/case_def.hpp"
+#include "parallel/comm.hpp"
+#ifdef SONODEM_MPI
+#include "parallel/mpi_comm.hpp"
+#endif
+
+namespace {
+#ifdef SONODEM_MPI
+// MPI for the lifetime of main; ranks run OpenMP threads, only the main thread calls MPI.
+struct MpiSession {
+  MpiSession(int& argc, char**& argv) {
+    int provided = 0;
+    MPI_Init_thread(&argc, &argv, MPI_THREAD_FUNNELED, &provided);
+  }
+  ~MpiSession() { MPI_Finalize(); }
+};
+#endif
+
+// "2x1x1" -> {2, 1, 1}
+std::array<int, 3> parse_bricks(const std::string& text) {
+  std::array<int, 3> d{};
+  char x1 = 0, x2 = 0;
+  if (std::sscanf(text.c_str(), "%d%c%d%c%d", &d[0], &x1, &d[1], &x2, &d[2]) != 5 || x1 != 'x' || x2 != 'x' ||
+      d[0] < 1 || d[1] < 1 || d[2] < 1)
+    throw sonodem::ConfigError("--bricks = '" + text + "': expected PXxPYxPZ with whole numbers >= 1, e.g. 2x1x1");
+  return d;
+}
+}  // namespace
 
 int main(int argc, char** argv) {
   using namespace sonodem::app;
   namespace fs = std::filesystem;
+#ifdef SONODEM_MPI
+  MpiSession mpi(argc, argv);
+  sonodem::MpiComm world(MPI_COMM_WORLD);
+#else
+  sonodem::SerialComm world;
+#endif
   CLI::App app{"sonodem: discrete element simulation of acoustic agglomeration (MODEL.md)"};
   app.set_version_flag("--version", std::string("sonodem ") + SONODEM_VERSION);
   app.require_subcommand(1);
 
   CommonOptions common;
+  common.comm = &world;
+  std::string bricks;
   auto add_sets = [&](CLI::App* sub) {
     sub->add_option("--set", common.sets, "Override a case key: --set key=value (repeatable)")
         ->expected(1)
@@ -26,6 +61,7 @@ int main(int argc, char** argv) {
     sub->add_flag("-q,--quiet", common.quiet, "No progress line or timing table");
     sub->add_option("--interrupt-at-step", common.interrupt_at_step, "Testing: act as if SIGINT came after this step")
         ->group("");  // hidden
+    sub->add_option("--bricks", bricks, "MPI: brick grid PXxPYxPZ of the ranks (default: chosen from the rank count)");
   };
   auto* run = app.add_subcommand("run", "Run one case (pair: agglomeration time and trajectory; volume: a run directory)");
   run->add_option("case", case_file, "Case file (TOML)")->required();
@@ -55,6 +91,17 @@ int main(int argc, char** argv) {
   validate->add_option("--table", val_table, "Rows (default examples/gonzalez2003/table1.csv)");
   validate->add_flag("--no-plots", no_plots, "Skip the PNG plots");
 
+  EnsembleOptions ens;
+  auto* ensemble = app.add_subcommand("ensemble", "Independent volume runs over seeds (and a key's values) across rank groups");
+  ensemble->add_option("case", ens.case_file, "Volume case file (TOML)")->required();
+  ensemble->add_option("--seeds", ens.seeds, "Seeds: 1-16, 1,3,5 or a mix")->capture_default_str();
+  ensemble->add_option("--sweep", ens.sweep, "Also over one key's values: key=v1,v2,...");
+  ensemble->add_option("-o,--output", ens.dir, "Ensemble directory (member runs, summary.csv, ensemble.png)")->required();
+  ensemble->add_option("--groups", ens.groups, "MPI: rank groups that run members side by side (default: one per rank)");
+  ensemble->add_flag("!--no-plot", ens.plot, "Skip the plot");
+  add_sets(ensemble);
+  add_run_flags(ensemble);
+
   auto* keys = app.add_subcommand("keys", "List every case key with its type, unit, default and accepted values");
 
   try {
@@ -63,6 +110,11 @@ int main(int argc, char** argv) {
     return app.exit(e);
   }
   try {
+    if (!bricks.empty()) common.bricks = parse_bricks(bricks);
+    if (*ensemble) return cmd_ensemble(ens, common);
+    if (*resume) return cmd_resume(resume_dir, common);
+    // Commands without a parallel form run on the first rank only.
+    if (!world.root() && !*run) return 0;
     if (*run) {
       if (out_dir.empty()) out_dir = fs::path("out") / case_file.stem();
       return cmd_run(case_file, out_dir, common);
@@ -74,13 +126,16 @@ int main(int argc, char** argv) {
       return cmd_validate(val_dir, val_case, val_table, !no_plots);
     }
     if (*keys) return cmd_keys();
-    if (*resume) return cmd_resume(resume_dir, common);
     if (*plot) return cmd_plot(plot_dir);
   } catch (const sonodem::ConfigError& e) {
-    fmt::print(stderr, "sonodem: error: {}\n", e.what());
+    if (world.root()) fmt::print(stderr, "sonodem: error: {}\n", e.what());  // every rank sees the same
     return 2;
   } catch (const std::exception& e) {
     fmt::print(stderr, "sonodem: error: {}\n", e.what());
+#ifdef SONODEM_MPI
+    // The other ranks may wait in a collective call: end them all.
+    if (world.size() > 1) MPI_Abort(MPI_COMM_WORLD, 1);
+#endif
     return 1;
   }
   return 0;

@@ -1,8 +1,11 @@
 #!/usr/bin/env bash
 # Installs the Debian packages sonodem needs, only those that are missing (run as root or via sudo).
+# --mpi adds what the MPI build needs (`make mpi`).
 set -euo pipefail
 pkgs=(g++ cmake ninja-build make libtomlplusplus-dev libcli11-dev libfmt-dev nlohmann-json3-dev
       libgtest-dev libbenchmark-dev python3-numpy python3-matplotlib python3-vtk9)
+mpi_pkgs=(libopenmpi-dev openmpi-bin)
+[ "${1:-}" = "--mpi" ] && pkgs+=("${mpi_pkgs[@]}")
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

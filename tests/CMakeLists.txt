@@ -1,3 +1,18 @@
+# MPI build only (issue 11): rank independence, checkpoints across rank counts, signals, ensembles.
+if(SONODEM_MPI)
+  # The single-machine suite runs in the default build; this build adds only what needs mpirun.
+  set(FLYASH ${PROJECT_SOURCE_DIR}/examples/flyash/145dB_333_a720.toml)
+  set(SERIAL_SONODEM "" CACHE FILEPATH "A single-machine sonodem to compare the MPI runs with (optional)")
+  add_test(NAME mpi.rank_independence
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi/rank_independence.sh $<TARGET_FILE:sonodem> ${FLYASH}
+            ${CMAKE_CURRENT_BINARY_DIR}/mpi_ranks ${SERIAL_SONODEM})
+  set_tests_properties(mpi.rank_independence PROPERTIES PASS_REGULAR_EXPRESSION "[0-9] passed, 0 failed" TIMEOUT 900)
+  add_test(NAME mpi.ensemble
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi/ensemble.sh $<TARGET_FILE:sonodem> ${FLYASH} ${CMAKE_CURRENT_BINARY_DIR}/mpi_ensemble)
+  set_tests_properties(mpi.ensemble PROPERTIES PASS_REGULAR_EXPRESSION "1 passed, 0 failed" TIMEOUT 600)
+  return()
+endif()
+
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
@@ -76,3 +91,4 @@ get_property(all_tests DIRECTORY PROPERTY TESTS)
 foreach(t ${all_tests})
   set_property(TEST ${t} APPEND PROPERTY ENVIRONMENT OMP_NUM_THREADS=1)
 endforeach()
+

@@ -13,6 +13,7 @@
 #include "io/progress.hpp"
 #include "io/run_info.hpp"
 #include "io/volume_outputs.hpp"
+#include "parallel/rank_share.hpp"
 
 namespace sonodem {
 
@@ -48,29 +49,56 @@ struct VolumeRun {
   std::int64_t total_steps;
   std::unique_ptr<VolumeOutputs> outputs;
   RunInfo info;
+  SerialComm serial;
+  Comm& comm;
+  std::unique_ptr<RankShare> share;  // several ranks only
 
-  VolumeRun(const CaseDef& d, fs::path out)
+  VolumeRun(const CaseDef& d, fs::path out, const VolumeRunOptions& opt)
       : def(d), dir(std::move(out)), case_text(resolved_case_toml(d)), sim(make_volume_simulation(d)),
-        total_steps(static_cast<std::int64_t>(std::ceil(d.t_end() / sim.dt() - 1e-9))) {
+        total_steps(static_cast<std::int64_t>(std::ceil(d.t_end() / sim.dt() - 1e-9))),
+        comm(opt.comm ? *opt.comm : serial) {
     const auto& r = sim.particles().radius;
     outputs = std::make_unique<VolumeOutputs>(def, dir, sim.dt(), total_steps, sim.particles().size(),
                                               *std::min_element(r.begin(), r.end()), *std::max_element(r.begin(), r.end()));
+    outputs->set_writer(comm.root());
     sim.add_observer(outputs.get());
     const VolumeGeometry g = volume_geometry(def);
+    if (comm.size() > 1) {
+      share = std::make_unique<RankShare>(comm, Domain(comm.size(), g.edge_m, opt.bricks), strategy());
+      sim.set_work_share(share.get());
+    }
     info.derived = {{"box_edge_m", g.edge_m},
                     {"wake_cutoff_m", g.cutoff_m},
                     {"verlet_skin_m", g.skin_m},
                     {"dt_s", sim.dt()},
                     {"total_steps", static_cast<double>(total_steps)},
                     {"u0_m_s", sim.physics().field.params().u0_m_s},
-                    {"n0", static_cast<double>(sim.particles().size())}};
+                    {"n0", static_cast<double>(sim.particles().size())},
+                    {"mpi_ranks", static_cast<double>(comm.size())}};
   }
   VerletCellStrategy& strategy() { return static_cast<VerletCellStrategy&>(sim.neighbour_strategy()); }
   std::uint64_t case_hash() const { return fnv1a_hash(case_text); }
-  void checkpoint() { write_checkpoint(dir / "checkpoint.bin", sim, strategy(), *outputs, case_hash()); }
+  // Collective: rank 0 writes one file with the whole state, as one process would.
+  void checkpoint() {
+    const fs::path file = dir / "checkpoint.bin";
+    if (!share) return write_checkpoint(file, sim, strategy(), *outputs, case_hash());
+    GatheredLists full = gather_lists(comm, sim.neighbour_list(), strategy());
+    if (comm.root()) {
+      std::swap(full.list, sim.mutable_neighbour_list());
+      std::swap(full.contacts, strategy().mutable_contacts());
+      write_checkpoint(file, sim, strategy(), *outputs, case_hash());
+      std::swap(full.list, sim.mutable_neighbour_list());
+      std::swap(full.contacts, strategy().mutable_contacts());
+    }
+    comm.barrier();  // the file is complete before any rank goes on (or exits)
+  }
+  void restore() {
+    read_checkpoint(dir / "checkpoint.bin", sim, strategy(), *outputs, case_hash());
+    if (share) strategy().localize(sim.mutable_neighbour_list());
+  }
   void write_info(const std::string& status) {
     info.status = status;
-    write_run_json(dir / "run.json", def, info);
+    if (comm.root()) write_run_json(dir / "run.json", def, info);
   }
 };
 
@@ -97,40 +125,53 @@ int drive(VolumeRun& run, const VolumeRunOptions& opt) {
   SignalGuard guard;
   Simulation& sim = run.sim;
   const std::size_t n0 = static_cast<std::size_t>(run.def.volume.count);
-  Progress progress(opt.quiet, run.def.t_end(), run.total_steps);
+  Comm& comm = run.comm;
+  const bool quiet = opt.quiet || !comm.root();
+  Progress progress(quiet, run.def.t_end(), run.total_steps);
   const auto start = std::chrono::steady_clock::now();
   auto last_checkpoint = start;
   const std::int64_t first_step = sim.counters().steps;
   const std::uint64_t first_pairs = sim.counters().pair_evaluations;
+  const std::uint64_t first_bytes = comm.bytes_sent;
   run.write_info("running");
   while (sim.counters().steps < run.total_steps) {
     sim.step();
     const std::int64_t step = sim.counters().steps;
     progress.update(step, sim.time(), sim.particles().size(), n0);
-    if (step == opt.interrupt_at_step) g_signal = SIGINT;
-    if (g_signal != 0) {
-      const int sig = g_signal;
+    if (step == opt.interrupt_at_step && comm.rank() == comm.size() - 1) g_signal = SIGINT;
+    // A signal that reached any rank stops them all, at the same step.
+    const int sig = comm.max(static_cast<int>(g_signal));
+    if (sig != 0) {
       progress.finish();
       run.checkpoint();
       run.write_info("interrupted");
-      fmt::print(stderr, "sonodem: {} at t = {:.6g} s (step {}): checkpoint written; continue with `sonodem resume {}`\n",
-                 sig == SIGINT ? "interrupted" : "terminated", sim.time(), step, run.dir.string());
+      if (comm.root())
+        fmt::print(stderr, "sonodem: {} at t = {:.6g} s (step {}): checkpoint written; continue with `sonodem resume {}`\n",
+                   sig == SIGINT ? "interrupted" : "terminated", sim.time(), step, run.dir.string());
       return 128 + sig;
     }
     const auto now = std::chrono::steady_clock::now();
-    if (std::chrono::duration<double>(now - last_checkpoint).count() >= run.def.run.checkpoint_every) {
+    // Rank 0's clock decides, so that all ranks take part in the same checkpoints.
+    const bool due = std::chrono::duration<double>(now - last_checkpoint).count() >= run.def.run.checkpoint_every;
+    if (comm.max(comm.root() && due ? 1 : 0) != 0) {
       run.checkpoint();
       last_checkpoint = now;
     }
   }
   progress.finish();
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const std::uint64_t loop_bytes = comm.sum(comm.bytes_sent - first_bytes);  // all ranks
   run.checkpoint();
   run.write_info("complete");
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  if (!opt.quiet)
-    print_timing(sim, wall, sim.counters().steps - first_step, sim.counters().pair_evaluations - first_pairs,
-                 sim.particles().size());
-  fmt::print("t = {:g} s: N/N0 = {:.4f} ({} of {} particles, {} merges); outputs in {}\n", sim.time(),
+  const std::int64_t steps_run = sim.counters().steps - first_step;
+  if (!quiet) {
+    print_timing(sim, wall, steps_run, sim.counters().pair_evaluations - first_pairs, sim.particles().size());
+    if (comm.size() > 1)
+      fmt::print(stderr, "MPI: {} ranks ({}); {:.4g} bytes sent per step by all ranks together\n", comm.size(),
+                 run.share->domain().describe(), static_cast<double>(loop_bytes) / static_cast<double>(std::max<std::int64_t>(1, steps_run)));
+  }
+  if (comm.root())
+    fmt::print("t = {:g} s: N/N0 = {:.4f} ({} of {} particles, {} merges); outputs in {}\n", sim.time(),
              static_cast<double>(sim.particles().size()) / static_cast<double>(n0), sim.particles().size(), n0,
              sim.counters().merges, run.dir.string());
   return 0;
@@ -139,23 +180,28 @@ int drive(VolumeRun& run, const VolumeRunOptions& opt) {
 }  // namespace
 
 int run_volume(const CaseDef& def, const VolumeRunOptions& opt) {
-  VolumeRun run(def, opt.dir);
-  fs::create_directories(opt.dir);
-  std::ofstream(opt.dir / "case.toml") << run.case_text;
-  fs::remove(opt.dir / "checkpoint.bin");  // a fresh run: nothing of an earlier one is kept
-  fs::remove_all(opt.dir / "snapshots");
+  VolumeRun run(def, opt.dir, opt);
+  if (run.comm.root()) {
+    fs::create_directories(opt.dir);
+    std::ofstream(opt.dir / "case.toml") << run.case_text;
+    fs::remove(opt.dir / "checkpoint.bin");  // a fresh run: nothing of an earlier one is kept
+    fs::remove_all(opt.dir / "snapshots");
+    if (run.share && !opt.quiet)
+      fmt::print(stderr, "{} ranks: {}\n", run.comm.size(), run.share->domain().describe());
+  }
   run.outputs->start(run.sim);
   return drive(run, opt);
 }
 
 int resume_volume(const CaseDef& def, const VolumeRunOptions& opt) {
-  VolumeRun run(def, opt.dir);
-  read_checkpoint(opt.dir / "checkpoint.bin", run.sim, run.strategy(), *run.outputs, run.case_hash());
+  VolumeRun run(def, opt.dir, opt);
+  run.restore();
   if (run.sim.counters().steps >= run.total_steps) {
-    fmt::print("the run in {} is already complete (t = {:g} s)\n", opt.dir.string(), run.sim.time());
+    if (run.comm.root())
+      fmt::print("the run in {} is already complete (t = {:g} s)\n", opt.dir.string(), run.sim.time());
     return 0;
   }
-  if (!opt.quiet)
+  if (!opt.quiet && run.comm.root())
     fmt::print(stderr, "resuming {} at t = {:.6g} s (step {})\n", opt.dir.string(), run.sim.time(), run.sim.counters().steps);
   return drive(run, opt);
 }

@@ -1,5 +1,6 @@
 #pragma once
 // A volume run in its directory: outputs, progress, periodic and on-signal checkpoints, resume.
+#include <array>
 #include <cstdint>
 #include <filesystem>
 
@@ -7,10 +8,15 @@
 
 namespace sonodem {
 
+class Comm;
+
 struct VolumeRunOptions {
   std::filesystem::path dir;
   bool quiet = false;
-  std::int64_t interrupt_at_step = -1;  // testing: behave as if SIGINT arrived after this step
+  std::int64_t interrupt_at_step = -1;  // testing: behave as if SIGINT reached the last rank after this step
+  // The ranks that run it together (src/parallel/comm.hpp); nullptr: this process alone.
+  Comm* comm = nullptr;
+  std::array<int, 3> bricks{0, 0, 0};  // brick grid for the ranks; zeros: chosen from the rank count
 };
 
 // Exit status: 0 when complete, 130 after SIGINT, 143 after SIGTERM (checkpoint written).

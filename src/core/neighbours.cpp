@@ -48,6 +48,21 @@ void NeighbourList::remap(const std::vector<std::uint32_t>& new_index) {
   finish();
 }
 
+void NeighbourList::keep_rows(const std::vector<char>& keep) {
+  std::size_t out = 0;
+  std::vector<std::uint32_t> start{0};
+  for (std::size_t i = 0; i + 1 < start_.size(); ++i) {
+    for (std::uint32_t k = start_[i]; k < start_[i + 1] && keep[i]; ++k) {
+      partner_[out] = partner_[k]; sx_[out] = sx_[k]; sy_[out] = sy_[k]; sz_[out] = sz_[k];
+      ++out;
+    }
+    start.push_back(static_cast<std::uint32_t>(out));
+  }
+  partner_.resize(out); sx_.resize(out); sy_.resize(out); sz_.resize(out);
+  start_ = std::move(start);
+  finish();
+}
+
 void NeighbourList::build_all_pairs(std::size_t n) {
   clear();
   for (std::size_t i = 0; i < n; ++i) {

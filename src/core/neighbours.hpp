@@ -52,6 +52,8 @@ class NeighbourList {
   // After merges: drops removed particles (new_index == UINT32_MAX) and renumbers the rest,
   // keeping the order of the remaining entries.
   void remap(const std::vector<std::uint32_t>& new_index);
+  // Empties the rows of particles with keep[i] == 0 (another process computes them).
+  void keep_rows(const std::vector<char>& keep);
 
   void save(std::ostream& out) const;
   void load(std::istream& in);

@@ -88,7 +88,6 @@ void Simulation::evaluate_rates(double t_field) {
   const EffectContext ctx{p, neighbours_, box_, physics_.gas, physics_.drag, physics_.field, t_field, u,
                           slip_x_, slip_y_, slip_z_};
   for (const auto& effect : physics_.effects) effect->accumulate(ctx, sums_);
-  counters_.pair_evaluations += sums_.pair_evaluations;
 
   rates_.resize(n);
   const double target = physics_.entrainment.target_factor();
@@ -104,6 +103,8 @@ void Simulation::evaluate_rates(double t_field) {
     rates_.ay[i] = sums_.fy[i] * inv_mass;
     rates_.az[i] = sums_.fz[i] * inv_mass;
   }
+  if (share_) share_->share_rates(rates_, sums_.pair_evaluations);
+  counters_.pair_evaluations += sums_.pair_evaluations;
 }
 
 void Simulation::step() {
@@ -139,6 +140,7 @@ void Simulation::resolve_contacts() {
   {
     PhaseTimer timer(times_, PhaseTimes::contacts);
     auto pairs = find_swept_contacts(start_, particles_, box_, strategy_->contact_candidates());
+    if (share_) share_->share_pairs(pairs);
     MergeMap map;
     // A merged sphere can overlap a third particle: repeat until no overlap is left (MODEL.md 8).
     while (!pairs.empty()) {
@@ -147,6 +149,7 @@ void Simulation::resolve_contacts() {
       counters_.merges += static_cast<std::int64_t>(merged.size());
       for (auto& e : merged) events.push_back(std::move(e));
       pairs = find_overlaps(particles_, box_, strategy_->contact_candidates());
+      if (share_) share_->share_pairs(pairs);
     }
   }
   if (events.empty()) return;

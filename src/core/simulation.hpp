@@ -11,6 +11,7 @@
 #include "core/integrator.hpp"
 #include "core/neighbours.hpp"
 #include "core/physics_set.hpp"
+#include "core/work_share.hpp"
 
 namespace sonodem {
 
@@ -88,6 +89,8 @@ class Simulation {
   void evaluate(double t_field_s);
   NeighbourStrategy& neighbour_strategy() { return *strategy_; }
   NeighbourList& mutable_neighbour_list() { return neighbours_; }
+  // Shares rates and contacts with other processes (MPI runs); nullptr: a single process.
+  void set_work_share(WorkShare* share) { share_ = share; }
 
  private:
   void update_neighbours();
@@ -102,6 +105,7 @@ class Simulation {
   std::unique_ptr<NeighbourStrategy> strategy_;
   NeighbourList neighbours_;
   std::vector<Observer*> observers_;
+  WorkShare* share_ = nullptr;
   SimulationCounters counters_;
   PhaseTimes times_;
   // Scratch reused every step (no allocation on the hot path).

@@ -28,14 +28,20 @@ struct Grid {
 // R_i + R_j + skin, found within `search_r` of i. Each visited cell is a contiguous range of
 // particles (they are sorted by cell): its distances are computed in one vectorisable pass, then
 // the partners are appended.
+// Rows of particles owned by other ranks (owner[i] != rank) stay empty.
 void build_rows(const Particles& p, const Box& box, const Grid& g, double wake_r, double search_r, double skin,
-                std::size_t i0, std::size_t i1, NeighbourList& out, std::vector<ContactPair>& contacts) {
+                std::size_t i0, std::size_t i1, const int* owner, int rank, NeighbourList& out,
+                std::vector<ContactPair>& contacts) {
   const double L = box.edge, wake_r2 = wake_r * wake_r, search_r2 = search_r * search_r;
   const double *__restrict px = p.x.data(), *__restrict py = p.y.data(), *__restrict pz = p.z.data();
   const double* __restrict radius = p.radius.data();
   std::vector<double> r2(64);
   out.clear();
   for (std::size_t i = i0; i < i1; ++i) {
+    if (owner && owner[i] != rank) {
+      out.close_row();
+      continue;
+    }
     const double xi = px[i], yi = py[i], zi = pz[i];
     const int a = g.coord(xi), b = g.coord(yi), c = g.coord(zi);
     for (int na = a - g.reach; na <= a + g.reach; ++na) {
@@ -105,6 +111,11 @@ void VerletCellStrategy::build(Particles& p, const Box& box, NeighbourList& list
   }
   p.permute(order_);
   g.start = cell_start_.data();
+  if (rank_of_) {
+    owner_.resize(n);
+    for (std::size_t i = 0; i < n; ++i) owner_[i] = rank_of_(p.position(i));
+  }
+  const int* owner = rank_of_ ? owner_.data() : nullptr;
 
   // Rows in blocks, one block per thread, concatenated in order: the list does not depend on the
   // number of threads.
@@ -115,7 +126,7 @@ void VerletCellStrategy::build(Particles& p, const Box& box, NeighbourList& list
   for (int t = 0; t < threads; ++t) {
     const std::size_t i0 = n * static_cast<std::size_t>(t) / threads, i1 = n * static_cast<std::size_t>(t + 1) / threads;
     block_contacts_[t].clear();
-    build_rows(p, box, g, wake_r, search_r, params_.skin_m, i0, i1, blocks_[t], block_contacts_[t]);
+    build_rows(p, box, g, wake_r, search_r, params_.skin_m, i0, i1, owner, rank_, blocks_[t], block_contacts_[t]);
   }
   list.clear();
   contacts_.clear();
@@ -167,6 +178,12 @@ void VerletCellStrategy::after_merge(Particles&, const Box&, NeighbourList& list
     v.resize(out);
   };
   compact(ref_x_); compact(ref_y_); compact(ref_z_); compact(ref_r_);
+  if (!owner_.empty()) {
+    std::size_t out = 0;
+    for (std::size_t i = 0; i < owner_.size(); ++i)
+      if (map.new_index[i] != UINT32_MAX) owner_[out++] = owner_[i];
+    owner_.resize(out);
+  }
   // The merged particle inherits the candidates of every particle it absorbed.
   for (ContactPair& c : contacts_) {
     std::uint32_t a = map.survivor[c.i], b = map.survivor[c.j];
@@ -189,6 +206,22 @@ void VerletCellStrategy::load(std::istream& in) {
   read_value(in, built_);
   read_vector(in, ref_x_); read_vector(in, ref_y_); read_vector(in, ref_z_); read_vector(in, ref_r_);
   read_vector(in, contacts_);
+}
+
+void VerletCellStrategy::set_partition(int rank, std::function<int(const Vec3&)> rank_of) {
+  rank_ = rank;
+  rank_of_ = std::move(rank_of);
+}
+
+void VerletCellStrategy::localize(NeighbourList& list) {
+  if (!rank_of_) return;
+  // The owners follow from the positions at the last build, which the reference arrays hold.
+  owner_.resize(ref_x_.size());
+  for (std::size_t i = 0; i < owner_.size(); ++i) owner_[i] = rank_of_({ref_x_[i], ref_y_[i], ref_z_[i]});
+  std::vector<char> keep(owner_.size());
+  for (std::size_t i = 0; i < owner_.size(); ++i) keep[i] = owner_[i] == rank_;
+  if (list.particles() == keep.size()) list.keep_rows(keep);
+  std::erase_if(contacts_, [&](const ContactPair& c) { return !keep[c.i]; });
 }
 
 }  // namespace sonodem

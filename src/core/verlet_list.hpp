@@ -8,6 +8,7 @@
 // rebuild test uses each particle's displacement since the build minus the mean displacement:
 // the list stays valid while the two largest such deviations, plus one step of motion and the
 // radius growth by merges, stay below the skin.
+#include <functional>
 #include <iosfwd>
 
 #include "core/simulation.hpp"
@@ -34,6 +35,18 @@ class VerletCellStrategy final : public NeighbourStrategy {
   void save(std::ostream& out) const;
   void load(std::istream& in);
 
+  // Several processes (src/parallel): this one builds the rows and contact candidates of the
+  // particles it owns, rank_of(wrapped position at the build) == rank; the others' rows stay empty.
+  void set_partition(int rank, std::function<int(const Vec3&)> rank_of);
+  bool partitioned() const { return static_cast<bool>(rank_of_); }
+  int rank() const { return rank_; }
+  // Owner rank of each particle since the last build (empty when not partitioned).
+  const std::vector<int>& owners() const { return owner_; }
+  const std::vector<ContactPair>& contacts_list() const { return contacts_; }
+  std::vector<ContactPair>& mutable_contacts() { return contacts_; }
+  // Keeps only this rank's rows and contact candidates (after a load or a gathered checkpoint).
+  void localize(NeighbourList& list);
+
  private:
   bool needs_rebuild(const Particles& p) const;
 
@@ -42,6 +55,9 @@ class VerletCellStrategy final : public NeighbourStrategy {
   std::vector<double> ref_x_, ref_y_, ref_z_;  // positions at the last build [m]
   std::vector<double> ref_r_;                  // radii at the last build [m]
   std::vector<ContactPair> contacts_;
+  int rank_ = 0;
+  std::function<int(const Vec3&)> rank_of_;
+  std::vector<int> owner_;
   // Build scratch, kept so that rebuilds do not allocate.
   std::vector<NeighbourList> blocks_;
   std::vector<std::vector<ContactPair>> block_contacts_;

@@ -46,6 +46,7 @@ void VolumeOutputs::open_files(bool truncate) {
 }
 
 void VolumeOutputs::start(const Simulation& sim) {
+  if (!writer_) return;
   open_files(true);
   series_ << "t,n,n_over_n0,total_volume,mean_radius,max_radius,merges\n";
   distribution_ << "t,bin,r_lo_m,r_hi_m,count\n";
@@ -56,6 +57,7 @@ void VolumeOutputs::start(const Simulation& sim) {
 }
 
 void VolumeOutputs::on_step(const Simulation& sim) {
+  if (!writer_) return;
   const std::int64_t step = sim.counters().steps;
   if (due(step, row_stride_, total_steps_)) write_row(sim);
   if (due(step, hist_stride_, total_steps_)) write_distribution(sim);
@@ -141,6 +143,7 @@ void VolumeOutputs::load(std::istream& in) {
   read_value(in, series_size);
   read_value(in, distribution_size);
   read_vector(in, snapshot_times_);
+  if (!writer_) return;
   series_.close();
   distribution_.close();
   // Rows written after the checkpoint are dropped; the resumed run writes them again.

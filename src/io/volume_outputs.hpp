@@ -28,6 +28,8 @@ class VolumeOutputs final : public Observer {
   void save(std::ostream& out);                             // flushes, records file sizes
   void load(std::istream& in);                              // truncates files to the recorded sizes
   const std::vector<double>& bin_edges() const { return edges_; }
+  // Off on every MPI rank but the first: the outputs are followed but no file is touched.
+  void set_writer(bool on) { writer_ = on; }
 
  private:
   void write_row(const Simulation& sim);
@@ -43,6 +45,7 @@ class VolumeOutputs final : public Observer {
   std::vector<double> edges_;  // radius bin edges [m]
   std::ofstream series_, distribution_;
   std::vector<double> snapshot_times_;
+  bool writer_ = true;
 };
 
 }  // namespace sonodem

@@ -156,8 +156,9 @@ void RadiationPressure<Evaluator>::accumulate(const EffectContext& ctx, EffectSu
   };
   std::uint64_t evaluated = 0;
   // Each m sums its own partners in list order: the result does not depend on the thread count.
+  // Dynamic chunks: under MPI the rows this rank owns may be a part of the index range.
   if (n >= 256) {
-#pragma omp parallel for schedule(static) reduction(+ : evaluated)
+#pragma omp parallel for schedule(dynamic, 256) reduction(+ : evaluated)
     for (std::size_t m = 0; m < n; ++m) evaluated += row(m);
   } else {
     for (std::size_t m = 0; m < n; ++m) evaluated += row(m);

@@ -136,10 +136,11 @@ void Wake::accumulate(const EffectContext& ctx, EffectSums& sums) const {
     sums.wx[i] += w[0]; sums.wy[i] += w[1]; sums.wz[i] += w[2];
     return count;
   };
+  // Dynamic chunks: under MPI the rows this rank owns may be a part of the index range.
   // A parallel region costs microseconds even when it runs on one thread: small systems
   // (pair cases, which run many in parallel) stay serial.
   if (n >= kParallelThreshold) {
-#pragma omp parallel for schedule(static) reduction(+ : evaluated)
+#pragma omp parallel for schedule(dynamic, 256) reduction(+ : evaluated)
     for (std::size_t i = 0; i < n; ++i) evaluated += row(i);
   } else {
     for (std::size_t i = 0; i < n; ++i) evaluated += row(i);

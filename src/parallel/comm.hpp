@@ -1,0 +1,64 @@
+#pragma once
+// The message passing the simulation needs, behind one interface (the LAMMPS "Comm"): a serial
+// implementation for the single-machine build and one over an MPI communicator (mpi_comm.hpp,
+// only in the MPI build). Every call is collective over the ranks of the communicator.
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace sonodem {
+
+class Comm {
+ public:
+  virtual ~Comm() = default;
+  virtual int rank() const = 0;
+  virtual int size() const = 0;
+  // Every rank's bytes, concatenated in rank order, on every rank; counts[r] = bytes of rank r.
+  virtual std::vector<char> allgather(const std::vector<char>& mine, std::vector<std::size_t>& counts) = 0;
+  // Every rank's bytes on rank 0 (empty elsewhere), as allgather.
+  virtual std::vector<char> gather(const std::vector<char>& mine, std::vector<std::size_t>& counts) = 0;
+  virtual std::uint64_t sum(std::uint64_t v) = 0;
+  virtual int max(int v) = 0;
+  virtual void broadcast(std::string& text) = 0;  // rank 0's text on every rank
+  virtual void barrier() = 0;
+  // The ranks with the same color, as a communicator of their own (MPI_Comm_split), ranked as here.
+  virtual std::unique_ptr<Comm> split(int color) = 0;
+  // Bytes this rank has sent since the start (for the communication volume per step).
+  std::uint64_t bytes_sent = 0;
+  bool root() const { return rank() == 0; }
+};
+
+class SerialComm final : public Comm {
+ public:
+  int rank() const override { return 0; }
+  int size() const override { return 1; }
+  std::vector<char> allgather(const std::vector<char>& mine, std::vector<std::size_t>& counts) override {
+    counts = {mine.size()};
+    return mine;
+  }
+  std::vector<char> gather(const std::vector<char>& mine, std::vector<std::size_t>& counts) override {
+    return allgather(mine, counts);
+  }
+  std::uint64_t sum(std::uint64_t v) override { return v; }
+  int max(int v) override { return v; }
+  void broadcast(std::string&) override {}
+  void barrier() override {}
+  std::unique_ptr<Comm> split(int) override { return std::make_unique<SerialComm>(); }
+};
+
+// Appends / reads plain values to / from a byte buffer.
+template <class T>
+void pack(std::vector<char>& buf, const T& v) {
+  const char* b = reinterpret_cast<const char*>(&v);
+  buf.insert(buf.end(), b, b + sizeof(T));
+}
+template <class T>
+T unpack(const char*& cursor) {
+  T v;
+  std::copy(cursor, cursor + sizeof(T), reinterpret_cast<char*>(&v));
+  cursor += sizeof(T);
+  return v;
+}
+
+}  // namespace sonodem

@@ -1,0 +1,105 @@
+#include "parallel/mpi_comm.hpp"
+
+#include <numeric>
+#include <stdexcept>
+
+namespace sonodem {
+
+namespace {
+// Byte counts and displacements as MPI's ints (a buffer above 2 GiB per rank is refused).
+std::vector<int> as_ints(const std::vector<std::size_t>& v) {
+  std::vector<int> out(v.size());
+  for (std::size_t k = 0; k < v.size(); ++k) {
+    if (v[k] > static_cast<std::size_t>(INT32_MAX)) throw std::runtime_error("MPI message above 2 GiB");
+    out[k] = static_cast<int>(v[k]);
+  }
+  return out;
+}
+std::vector<int> offsets(const std::vector<int>& counts) {
+  std::vector<int> d(counts.size(), 0);
+  if (!counts.empty()) std::partial_sum(counts.begin(), counts.end() - 1, d.begin() + 1);
+  return d;
+}
+}  // namespace
+
+int MpiComm::rank() const {
+  int r = 0;
+  MPI_Comm_rank(comm_, &r);
+  return r;
+}
+
+int MpiComm::size() const {
+  int s = 1;
+  MPI_Comm_size(comm_, &s);
+  return s;
+}
+
+std::vector<char> MpiComm::allgather(const std::vector<char>& mine, std::vector<std::size_t>& counts) {
+  const int n = size();
+  std::uint64_t my_count = mine.size();
+  std::vector<std::uint64_t> all(static_cast<std::size_t>(n));
+  MPI_Allgather(&my_count, 1, MPI_UINT64_T, all.data(), 1, MPI_UINT64_T, comm_);
+  counts.assign(all.begin(), all.end());
+  const auto c = as_ints(counts);
+  const auto d = offsets(c);
+  std::vector<char> out(static_cast<std::size_t>(d.back() + c.back()));
+  MPI_Allgatherv(mine.data(), static_cast<int>(mine.size()), MPI_BYTE, out.data(), c.data(), d.data(), MPI_BYTE, comm_);
+  bytes_sent += mine.size() * static_cast<std::uint64_t>(n - 1);
+  return out;
+}
+
+std::vector<char> MpiComm::gather(const std::vector<char>& mine, std::vector<std::size_t>& counts) {
+  const int n = size();
+  std::uint64_t my_count = mine.size();
+  std::vector<std::uint64_t> all(static_cast<std::size_t>(n));
+  MPI_Gather(&my_count, 1, MPI_UINT64_T, all.data(), 1, MPI_UINT64_T, 0, comm_);
+  counts.assign(all.begin(), all.end());
+  std::vector<char> out;
+  std::vector<int> c, d;
+  if (root()) {
+    c = as_ints(counts);
+    d = offsets(c);
+    out.resize(static_cast<std::size_t>(d.back() + c.back()));
+  }
+  MPI_Gatherv(mine.data(), static_cast<int>(mine.size()), MPI_BYTE, out.data(), c.data(), d.data(), MPI_BYTE, 0, comm_);
+  if (!root()) bytes_sent += mine.size();
+  if (!root()) counts.clear();
+  return out;
+}
+
+std::uint64_t MpiComm::sum(std::uint64_t v) {
+  std::uint64_t out = 0;
+  MPI_Allreduce(&v, &out, 1, MPI_UINT64_T, MPI_SUM, comm_);
+  bytes_sent += sizeof v;
+  return out;
+}
+
+int MpiComm::max(int v) {
+  int out = 0;
+  MPI_Allreduce(&v, &out, 1, MPI_INT, MPI_MAX, comm_);
+  bytes_sent += sizeof v;
+  return out;
+}
+
+void MpiComm::broadcast(std::string& text) {
+  std::uint64_t n = text.size();
+  MPI_Bcast(&n, 1, MPI_UINT64_T, 0, comm_);
+  text.resize(n);
+  MPI_Bcast(text.data(), static_cast<int>(n), MPI_CHAR, 0, comm_);
+}
+
+void MpiComm::barrier() { MPI_Barrier(comm_); }
+
+std::unique_ptr<Comm> MpiComm::split(int color) {
+  MPI_Comm part;
+  MPI_Comm_split(comm_, color, rank(), &part);
+  return std::make_unique<MpiComm>(part, true);
+}
+
+MpiComm::~MpiComm() {
+  int finalized = 0;
+  MPI_Finalized(&finalized);
+  if (owned_ && !finalized) MPI_Comm_free(&comm_);
+}
+
+}  // namespace sonodem

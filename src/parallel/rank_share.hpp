@@ -1,0 +1,43 @@
+#pragma once
+// Work of a volume run shared among the ranks of a Comm ("replicated data, decomposed work"):
+// every rank holds the whole particle state and integrates it; the rows of the neighbour list
+// (the wake, every other pair effect, the contact candidates), which are nearly all of the cost,
+// are built and evaluated only by the owner of each particle, the rank of the brick of the
+// Domain that holds it at the last list build. Each row is computed exactly as in one process, in
+// the same partner order, so the results do not depend on the rank count; the rates and contact
+// pairs are then gathered onto every rank (one MPI_Allgatherv each).
+#include "core/neighbours.hpp"
+#include "core/verlet_list.hpp"
+#include "core/work_share.hpp"
+#include "parallel/comm.hpp"
+#include "parallel/domain.hpp"
+
+namespace sonodem {
+
+class RankShare final : public WorkShare {
+ public:
+  // Partitions the strategy's rows among the ranks of comm by the bricks of domain.
+  RankShare(Comm& comm, const Domain& domain, VerletCellStrategy& strategy);
+
+  void share_rates(Rates& rates, std::uint64_t& pair_evaluations) override;
+  void share_pairs(std::vector<ContactPair>& pairs) override;
+
+  const Domain& domain() const { return domain_; }
+  Comm& comm() { return comm_; }
+
+ private:
+  Comm& comm_;
+  Domain domain_;
+  VerletCellStrategy& strategy_;
+  std::vector<char> send_;
+};
+
+// Collective: the whole neighbour list and contact candidates on rank 0 (for its checkpoint);
+// other ranks get empty ones.
+struct GatheredLists {
+  NeighbourList list;
+  std::vector<ContactPair> contacts;
+};
+GatheredLists gather_lists(Comm& comm, const NeighbourList& local, const VerletCellStrategy& strategy);
+
+}  // namespace sonodem

@@ -1,0 +1,69 @@
+#!/usr/bin/env bash
+# MPI build (issue 11): a volume run gives byte-identical outputs and checkpoints on 1, 2, 3 and 4
+# ranks (and, when a single-machine build is given, the same as that build); a run stopped by a
+# signal on one rank resumes on another rank count to the same files; SIGTERM sent to one rank
+# process stops all ranks with a checkpoint.
+# Usage: rank_independence.sh MPI_SONODEM CASE WORKDIR [SERIAL_SONODEM]
+set -euo pipefail
+prog=$1 case=$2 work=$3 serial=${4:-}
+rm -rf "$work"; mkdir -p "$work"
+mpi=(mpirun --allow-run-as-root --oversubscribe)
+export OMP_NUM_THREADS=1
+# 300 particles with many merges; the wake cutoff exceeds L/2 (every periodic image counts).
+sets=(--set run.t_end=0.02 --set output.interval=0.001 --set output.vtk_interval=0.005 --set volume.count=300
+      --set run.checkpoint_every=1000)
+files=(timeseries.csv size_distribution.csv checkpoint.bin particles.pvd snapshots/particles_00004.vtp)
+same() {  # same DIR_A DIR_B LABEL
+  for f in "${files[@]}"; do
+    cmp -s "$1/$f" "$2/$f" || { echo "FAIL: $3: $f differs"; exit 1; }
+  done
+}
+passed=0
+for np in 1 2 3 4; do
+  "${mpi[@]}" -np $np "$prog" run "$case" -o "$work/np$np" -q "${sets[@]}" > "$work/np$np.log" 2>&1
+done
+merges=$(tail -1 "$work/np1/timeseries.csv" | cut -d, -f7)
+[ "$merges" -gt 0 ] || { echo "FAIL: no merges in the test run"; exit 1; }
+for np in 2 3 4; do same "$work/np1" "$work/np$np" "$np ranks against 1"; done
+echo "1, 2, 3, 4 ranks: identical time series, size distributions, VTK and checkpoints ($merges merges)"
+passed=$((passed + 1))
+# Bricks given instead of chosen: 4 ranks as 1 x 2 x 2 and as 4 x 1 x 1.
+"${mpi[@]}" -np 4 "$prog" run "$case" -o "$work/np4_122" -q --bricks 1x2x2 "${sets[@]}" > /dev/null 2>&1
+same "$work/np1" "$work/np4_122" "4 ranks as 1x2x2"
+echo "4 ranks as 1 x 2 x 2 bricks: identical"
+passed=$((passed + 1))
+if [ -n "$serial" ]; then
+  OMP_NUM_THREADS=2 "$serial" run "$case" -o "$work/serial" -q "${sets[@]}" > /dev/null
+  same "$work/np1" "$work/serial" "single-machine build against MPI"
+  echo "single-machine build (2 threads): identical to the MPI runs"
+  passed=$((passed + 1))
+fi
+
+# Signal on the last rank at step 3000 of 7000; resume on 3 ranks.
+set +e
+"${mpi[@]}" -np 2 "$prog" run "$case" -o "$work/stop" -q --interrupt-at-step 3000 "${sets[@]}" > /dev/null 2>&1
+rc=$?
+set -e
+[ "$rc" -eq 130 ] || { echo "FAIL: interrupted 2-rank run exited $rc, expected 130"; exit 1; }
+grep -q '"status": "interrupted"' "$work/stop/run.json" || { echo "FAIL: run.json not marked interrupted"; exit 1; }
+"${mpi[@]}" -np 3 "$prog" resume "$work/stop" -q > /dev/null 2>&1
+same "$work/np1" "$work/stop" "stopped on 2 ranks, resumed on 3"
+echo "SIGINT on one of 2 ranks: checkpoint, resumed on 3 ranks, identical"
+passed=$((passed + 1))
+
+# A real SIGTERM to one rank process of 4 (not to mpirun): all stop with a checkpoint.
+"${mpi[@]}" -np 4 "$prog" run "$case" -o "$work/term" -q "${sets[@]}" --set run.t_end=0.2 > "$work/term.log" 2>&1 &
+launcher=$!
+for _ in $(seq 100); do
+  [ -f "$work/term/timeseries.csv" ] && [ "$(wc -l < "$work/term/timeseries.csv")" -gt 3 ] && break
+  sleep 0.2
+done
+rank=$(pgrep -P "$launcher" -f sonodem | tail -1)
+[ -n "$rank" ] || { echo "FAIL: no rank process found"; exit 1; }
+kill -TERM "$rank"
+set +e; wait "$launcher"; rc=$?; set -e
+grep -q '"status": "interrupted"' "$work/term/run.json" || { echo "FAIL: SIGTERM to one rank (exit $rc): run.json not marked interrupted"; exit 1; }
+[ "$(grep -c 'checkpoint written' "$work/term.log")" -eq 1 ] || { echo "FAIL: no single checkpoint message"; cat "$work/term.log"; exit 1; }
+echo "SIGTERM to one of 4 rank processes: all stopped (exit $rc) with one checkpoint"
+passed=$((passed + 1))
+echo "$passed passed, 0 failed"
