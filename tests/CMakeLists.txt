@@ -26,6 +26,7 @@ add_executable(sonodem_unit
   unit/test_config.cpp
   unit/test_stats.cpp
   unit/test_volume.cpp
+  unit/test_parallel.cpp
 )
 target_link_libraries(sonodem_unit PRIVATE sonodem_config sonodem_core GTest::gtest_main)
 target_include_directories(sonodem_unit PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

@@ -139,8 +139,13 @@ int drive(VolumeRun& run, const VolumeRunOptions& opt) {
     const std::int64_t step = sim.counters().steps;
     progress.update(step, sim.time(), sim.particles().size(), n0);
     if (step == opt.interrupt_at_step && comm.rank() == comm.size() - 1) g_signal = SIGINT;
-    // A signal that reached any rank stops them all, at the same step.
-    const int sig = comm.max(static_cast<int>(g_signal));
+    // A signal that reached any rank stops them all at the same step; rank 0's clock decides the
+    // periodic checkpoints (one collective call for both).
+    const auto now = std::chrono::steady_clock::now();
+    const bool due = std::chrono::duration<double>(now - last_checkpoint).count() >= run.def.run.checkpoint_every;
+    int flags[2] = {static_cast<int>(g_signal), comm.root() && due ? 1 : 0};
+    comm.max(flags, 2);
+    const int sig = flags[0];
     if (sig != 0) {
       progress.finish();
       run.checkpoint();
@@ -150,10 +155,7 @@ int drive(VolumeRun& run, const VolumeRunOptions& opt) {
                    sig == SIGINT ? "interrupted" : "terminated", sim.time(), step, run.dir.string());
       return 128 + sig;
     }
-    const auto now = std::chrono::steady_clock::now();
-    // Rank 0's clock decides, so that all ranks take part in the same checkpoints.
-    const bool due = std::chrono::duration<double>(now - last_checkpoint).count() >= run.def.run.checkpoint_every;
-    if (comm.max(comm.root() && due ? 1 : 0) != 0) {
+    if (flags[1] != 0) {
       run.checkpoint();
       last_checkpoint = now;
     }

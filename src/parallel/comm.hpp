@@ -16,10 +16,13 @@ class Comm {
   virtual int size() const = 0;
   // Every rank's bytes, concatenated in rank order, on every rank; counts[r] = bytes of rank r.
   virtual std::vector<char> allgather(const std::vector<char>& mine, std::vector<std::size_t>& counts) = 0;
+  // As allgather when every rank already knows the counts (one collective call instead of two).
+  virtual std::vector<char> allgather_known(const std::vector<char>& mine, const std::vector<std::size_t>& counts) = 0;
   // Every rank's bytes on rank 0 (empty elsewhere), as allgather.
   virtual std::vector<char> gather(const std::vector<char>& mine, std::vector<std::size_t>& counts) = 0;
   virtual std::uint64_t sum(std::uint64_t v) = 0;
   virtual int max(int v) = 0;
+  virtual void max(int* v, int n) = 0;  // element by element, in place
   virtual void broadcast(std::string& text) = 0;  // rank 0's text on every rank
   virtual void barrier() = 0;
   // The ranks with the same color, as a communicator of their own (MPI_Comm_split), ranked as here.
@@ -37,11 +40,15 @@ class SerialComm final : public Comm {
     counts = {mine.size()};
     return mine;
   }
+  std::vector<char> allgather_known(const std::vector<char>& mine, const std::vector<std::size_t>&) override {
+    return mine;
+  }
   std::vector<char> gather(const std::vector<char>& mine, std::vector<std::size_t>& counts) override {
     return allgather(mine, counts);
   }
   std::uint64_t sum(std::uint64_t v) override { return v; }
   int max(int v) override { return v; }
+  void max(int*, int) override {}
   void broadcast(std::string&) override {}
   void barrier() override {}
   std::unique_ptr<Comm> split(int) override { return std::make_unique<SerialComm>(); }

@@ -40,11 +40,17 @@ std::vector<char> MpiComm::allgather(const std::vector<char>& mine, std::vector<
   std::vector<std::uint64_t> all(static_cast<std::size_t>(n));
   MPI_Allgather(&my_count, 1, MPI_UINT64_T, all.data(), 1, MPI_UINT64_T, comm_);
   counts.assign(all.begin(), all.end());
+  bytes_sent += sizeof my_count * static_cast<std::uint64_t>(n - 1);
+  return allgather_known(mine, counts);
+}
+
+std::vector<char> MpiComm::allgather_known(const std::vector<char>& mine, const std::vector<std::size_t>& counts) {
   const auto c = as_ints(counts);
   const auto d = offsets(c);
   std::vector<char> out(static_cast<std::size_t>(d.back() + c.back()));
+  if (out.empty()) return out;  // nothing to send anywhere (contact searches, mostly)
   MPI_Allgatherv(mine.data(), static_cast<int>(mine.size()), MPI_BYTE, out.data(), c.data(), d.data(), MPI_BYTE, comm_);
-  bytes_sent += mine.size() * static_cast<std::uint64_t>(n - 1);
+  bytes_sent += mine.size() * static_cast<std::uint64_t>(size() - 1);
   return out;
 }
 
@@ -79,6 +85,11 @@ int MpiComm::max(int v) {
   MPI_Allreduce(&v, &out, 1, MPI_INT, MPI_MAX, comm_);
   bytes_sent += sizeof v;
   return out;
+}
+
+void MpiComm::max(int* v, int n) {
+  MPI_Allreduce(MPI_IN_PLACE, v, n, MPI_INT, MPI_MAX, comm_);
+  bytes_sent += sizeof(int) * static_cast<std::uint64_t>(n);
 }
 
 void MpiComm::broadcast(std::string& text) {

@@ -15,8 +15,10 @@ class MpiComm final : public Comm {
   int size() const override;
   std::vector<char> allgather(const std::vector<char>& mine, std::vector<std::size_t>& counts) override;
   std::vector<char> gather(const std::vector<char>& mine, std::vector<std::size_t>& counts) override;
+  std::vector<char> allgather_known(const std::vector<char>& mine, const std::vector<std::size_t>& counts) override;
   std::uint64_t sum(std::uint64_t v) override;
   int max(int v) override;
+  void max(int* v, int n) override;
   void broadcast(std::string& text) override;
   void barrier() override;
   std::unique_ptr<Comm> split(int color) override;  // owns the new communicator

@@ -19,23 +19,29 @@ RankShare::RankShare(Comm& comm, const Domain& domain, VerletCellStrategy& strat
 }
 
 void RankShare::share_rates(Rates& r, std::uint64_t& pair_evaluations) {
-  pair_evaluations = comm_.sum(pair_evaluations);
   if (comm_.size() == 1) return;
   const std::vector<int>& owner = strategy_.owners();
   const int me = comm_.rank();
   const std::size_t n = r.beta.size();
   std::vector<double>* fields[] = {&r.ux, &r.uy, &r.uz, &r.beta, &r.ax, &r.ay, &r.az};
+  constexpr std::size_t kPerParticle = 7 * sizeof(double);
+  // Every rank knows every owner: the sizes need no exchange. Each part starts with the rank's
+  // count of pair evaluations, then its particles' rates in increasing index order.
+  std::vector<std::size_t> counts(static_cast<std::size_t>(comm_.size()), sizeof(std::uint64_t));
+  for (std::size_t i = 0; i < n; ++i) counts[static_cast<std::size_t>(owner[i])] += kPerParticle;
   send_.clear();
+  send_.reserve(counts[static_cast<std::size_t>(me)]);
+  pack(send_, pair_evaluations);
   for (std::size_t i = 0; i < n; ++i)
     if (owner[i] == me)
       for (auto* f : fields) pack(send_, (*f)[i]);
-  std::vector<std::size_t> counts;
-  const std::vector<char> all = comm_.allgather(send_, counts);
-  // Each rank's values come in increasing index order of its particles.
+  const std::vector<char> all = comm_.allgather_known(send_, counts);
   std::vector<const char*> cursor(counts.size());
   const char* base = all.data();
+  pair_evaluations = 0;
   for (std::size_t k = 0; k < counts.size(); ++k) {
     cursor[k] = base;
+    pair_evaluations += unpack<std::uint64_t>(cursor[k]);
     base += counts[k];
   }
   for (std::size_t i = 0; i < n; ++i) {

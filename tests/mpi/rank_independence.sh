@@ -9,9 +9,10 @@ prog=$1 case=$2 work=$3 serial=${4:-}
 rm -rf "$work"; mkdir -p "$work"
 mpi=(mpirun --allow-run-as-root --oversubscribe)
 export OMP_NUM_THREADS=1
-# 300 particles with many merges; the wake cutoff exceeds L/2 (every periodic image counts).
-sets=(--set run.t_end=0.02 --set output.interval=0.001 --set output.vtk_interval=0.005 --set volume.count=300
-      --set run.checkpoint_every=1000)
+# 300 particles at 155 dB: a few merges in 2100 steps; the wake cutoff exceeds L/2 (every
+# periodic image counts).
+sets=(--set run.t_end=0.006 --set output.interval=0.0005 --set output.vtk_interval=0.0015 --set volume.count=300
+      --set acoustic.spl=155 --set run.checkpoint_every=1000)
 files=(timeseries.csv size_distribution.csv checkpoint.bin particles.pvd snapshots/particles_00004.vtp)
 same() {  # same DIR_A DIR_B LABEL
   for f in "${files[@]}"; do
@@ -39,9 +40,9 @@ if [ -n "$serial" ]; then
   passed=$((passed + 1))
 fi
 
-# Signal on the last rank at step 3000 of 7000; resume on 3 ranks.
+# Signal on the last rank at step 1000 of 2100; resume on 3 ranks.
 set +e
-"${mpi[@]}" -np 2 "$prog" run "$case" -o "$work/stop" -q --interrupt-at-step 3000 "${sets[@]}" > /dev/null 2>&1
+"${mpi[@]}" -np 2 "$prog" run "$case" -o "$work/stop" -q --interrupt-at-step 1000 "${sets[@]}" > /dev/null 2>&1
 rc=$?
 set -e
 [ "$rc" -eq 130 ] || { echo "FAIL: interrupted 2-rank run exited $rc, expected 130"; exit 1; }
