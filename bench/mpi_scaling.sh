@@ -4,7 +4,8 @@
 # constant), one OpenMP thread per rank, the same number of steps for every run.
 #   weak:   N = NPER on 1 rank against N = 2 NPER on 2 ranks (same concentration: box volume doubles)
 #   strong: N = 2 NPER on 1 rank against 2 ranks (the second weak run)
-# Reports loop wall time per step, the forces phase, the MPI bytes sent per step (all ranks) and
+# Reports loop wall time per step, the forces and neighbour phases, the loop's CPU time (busiest
+# rank and all ranks: on a shared machine wall time mostly measures the other users), the MPI bytes sent per step (all ranks) and
 # each rank's peak memory (max RSS). Writes docs/bench/mpi_scaling-<host>.csv.
 # Usage: bench/mpi_scaling.sh [NPER (default 200000)] [STEPS (default 40)]
 set -euo pipefail
@@ -18,29 +19,59 @@ t_end=$(python3 -c "print($steps * $dt)")
 out=docs/bench/mpi_scaling-$(hostname -s 2>/dev/null || echo host).csv
 work=${TMPDIR:-/tmp}/sonodem_mpi_scaling
 mkdir -p docs/bench "$work"
-echo "kind,ranks,n,steps,loop_s,s_per_step,forces_s,neighbours_s,bytes_per_step,max_rss_mb_per_rank" > "$out"
+echo "kind,ranks,n,steps,loop_s,s_per_step,forces_s,neighbours_s,cpu_max_s,cpu_sum_s,cpu_s_per_step,bytes_per_step,max_rss_mb_per_rank" > "$out"
 run() {  # run KIND RANKS N
   local kind=$1 np=$2 n=$3 log="$work/$1_$2_$3.log"
   OMP_NUM_THREADS=1 mpirun --allow-run-as-root --oversubscribe -np "$np" /usr/bin/time -f "rss_kb %M" \
     "$prog" run "$case" -o "$work/$kind-$np-$n" --set volume.count="$n" --set wake.tangential=oseen \
     --set run.t_end="$t_end" --set output.interval="$t_end" --set output.histogram_interval="$t_end" \
     --set output.vtk_interval=0 > "$log" 2>&1
-  local loop forces neigh bytes rss
+  local loop forces neigh bytes rss cpu_max cpu_sum
   loop=$(sed -n 's/^Loop time \([0-9.]*\) s.*/\1/p' "$log")
   forces=$(awk '$1 == "forces" {print $2}' "$log")
   neigh=$(awk '$1 == "neighbours" {print $2}' "$log")
+  cpu_max=$(sed -n 's/^loop CPU time: \([0-9.]*\) s on the busiest rank, \([0-9.]*\) s.*/\1/p' "$log")
+  cpu_sum=$(sed -n 's/^loop CPU time: \([0-9.]*\) s on the busiest rank, \([0-9.]*\) s.*/\2/p' "$log")
   bytes=$(sed -n 's/.*; \([0-9.e+]*\) bytes sent per step.*/\1/p' "$log"); bytes=${bytes:-0}
   rss=$(awk '$1 == "rss_kb" {printf "%s%.0f", sep, $2 / 1024; sep = "/"}' "$log")
-  echo "$kind,$np,$n,$steps,$loop,$(python3 -c "print(f'{$loop / $steps:.4g}')"),$forces,$neigh,$bytes,$rss" | tee -a "$out"
+  echo "$kind,$np,$n,$steps,$loop,$(python3 -c "print(f'{$loop / $steps:.4g}')"),$forces,$neigh,$cpu_max,$cpu_sum,$(python3 -c "print(f'{$cpu_max / $steps:.4g}')"),$bytes,$rss" | tee -a "$out"
 }
 run weak 1 "$nper"
 run weak 2 $((2 * nper))
 run strong 1 $((2 * nper))
-python3 - "$out" <<'PY'
+python3 - "$out" "$nper" <<'PY'
+# Cost model per step on P ranks (docs/mpi.md), fitted to the three runs:
+#   implemented (replicated data): T(N, P) = a N + b N / P, where a = replicated per-particle work
+#   plus the allgather of 56 bytes per particle (from the 2-rank run), b = the pair work per particle
+#   (rows, wake, contacts), from the 1-rank runs;
+#   halo exchange (brick decomposition with ghosts, not implemented): T = b N / P + ghost traffic,
+#   ghosts = halo fraction f(brick) = ((l + 2h)^3 - l^3) / l^3 of the brick's particles,
+#   l = (N / (P N0))^(1/3), h = r_c + skin.
 import csv, sys
 rows = {(r["kind"], int(r["ranks"])): r for r in csv.DictReader(open(sys.argv[1]))}
-t = lambda k, p: float(rows[(k, p)]["s_per_step"])
-print(f"weak scaling efficiency 1 -> 2 ranks:   {t('weak', 1) / t('weak', 2):.1%}")
-print(f"strong scaling efficiency 1 -> 2 ranks: {t('strong', 1) / (2 * t('weak', 2)):.1%}")
+nper = int(sys.argv[2])
+wall = lambda k, p: float(rows[(k, p)]["s_per_step"])
+t = lambda k, p: float(rows[(k, p)]["cpu_s_per_step"])  # busiest rank's CPU time per step
+print(f"weak scaling efficiency 1 -> 2 ranks:   wall {wall('weak', 1) / wall('weak', 2):.1%}, "
+      f"busiest rank's CPU {t('weak', 1) / t('weak', 2):.1%}")
+print(f"strong scaling efficiency 1 -> 2 ranks: wall {wall('strong', 1) / (2 * wall('weak', 2)):.1%}, "
+      f"busiest rank's CPU {t('strong', 1) / (2 * t('weak', 2)):.1%}")
+n2 = 2 * nper
+per1 = t("strong", 1) / n2                 # a + b [s per particle-step], 1 rank
+a = max(0.0, 2 * t("weak", 2) / n2 - per1)  # from T(2N, 2) = a 2N + b N
+b = per1 - a
+bytes_step = float(rows[("weak", 2)]["bytes_per_step"])
+print(f"model: a = {a * 1e9:.0f} ns (replicated + allgather), b = {b * 1e9:.0f} ns (pair work) per particle-step")
+print(f"measured allgather traffic: {bytes_step / n2:.0f} bytes per particle-step (all ranks)")
+N, P = 1e8, 1000
+print(f"projection, replicated data, N = 1e8 on P = 1000: {a * N + b * N / P:.3g} s per step "
+      f"(pair work alone {b * N / P:.3g} s); every rank also holds all 1e8 particles")
+n0, rc, skin = 3.33e11, 432 * 0.8e-6, 3.92e-5
+l = (N / P / n0) ** (1 / 3)
+f = ((l + 2 * (rc + skin)) ** 3 - l ** 3) / l ** 3
+ghost_bytes = f * N / P * 2 * 48  # positions and velocities in, rates of nobody: 2 exchanges per step
+print(f"halo exchange, N = 1e8 on P = 1000: brick {l * 1e3:.2f} mm, halo {(rc + skin) * 1e3:.3f} mm, "
+      f"ghosts {f:.0%} of the brick's particles, {ghost_bytes / 1e6:.1f} MB per rank per step; "
+      f"pair work {b * N / P * (1 + 0):.3g} s per step, ghost traffic {ghost_bytes / 10e9 * 1e3:.2f} ms at 10 GB/s")
 PY
 echo "wrote $out"

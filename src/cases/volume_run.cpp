@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <csignal>
+#include <ctime>
 #include <fstream>
 
 #include "cases/volume.hpp"
@@ -133,6 +134,7 @@ int drive(VolumeRun& run, const VolumeRunOptions& opt) {
   const std::int64_t first_step = sim.counters().steps;
   const std::uint64_t first_pairs = sim.counters().pair_evaluations;
   const std::uint64_t first_bytes = comm.bytes_sent;
+  const std::clock_t first_cpu = std::clock();  // this process's CPU time (all its threads)
   run.write_info("running");
   while (sim.counters().steps < run.total_steps) {
     sim.step();
@@ -163,11 +165,18 @@ int drive(VolumeRun& run, const VolumeRunOptions& opt) {
   progress.finish();
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   const std::uint64_t loop_bytes = comm.sum(comm.bytes_sent - first_bytes);  // all ranks
+  // CPU time of the loop [ms], largest and summed over the ranks: on a shared machine the wall
+  // time says more about the other users than about the program.
+  const auto cpu_ms = static_cast<int>(1e3 * static_cast<double>(std::clock() - first_cpu) / CLOCKS_PER_SEC);
+  const int cpu_max_ms = comm.max(cpu_ms);
+  const std::uint64_t cpu_sum_ms = comm.sum(static_cast<std::uint64_t>(cpu_ms));
   run.checkpoint();
   run.write_info("complete");
   const std::int64_t steps_run = sim.counters().steps - first_step;
   if (!quiet) {
     print_timing(sim, wall, steps_run, sim.counters().pair_evaluations - first_pairs, sim.particles().size());
+    fmt::print(stderr, "loop CPU time: {:.2f} s on the busiest rank, {:.2f} s over all {} rank(s)\n", cpu_max_ms * 1e-3,
+               static_cast<double>(cpu_sum_ms) * 1e-3, comm.size());
     if (comm.size() > 1)
       fmt::print(stderr, "MPI: {} ranks ({}); {:.4g} bytes sent per step by all ranks together\n", comm.size(),
                  run.share->domain().describe(), static_cast<double>(loop_bytes) / static_cast<double>(std::max<std::int64_t>(1, steps_run)));
