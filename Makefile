@@ -1,6 +1,6 @@
 # The two entry points of the README: `make run` (main job) and `make test` (whole suite);
 # `make python` installs the sonodem Python package for Debian's /usr/bin/python3.
-.PHONY: deps build run test bench python python-uninstall validate-streaming validate-averaged test-asan fuzz-long clean
+.PHONY: deps build run test bench python python-uninstall validate-streaming validate-averaged test-asan fuzz-long mpi test-mpi clean
 
 deps:
 	@./scripts/install-deps.sh
@@ -48,5 +48,15 @@ validate-averaged: build
 	./build/tests/sonodem_validation --gtest_filter='Table1.AveragedSchemeWithinFivePercentOfResolved'
 	./bench/averaged_vs_resolved.sh build/sonodem 0.2 paper
 
+# MPI build (docs/mpi.md): build-mpi/sonodem, run as mpirun -np 4 build-mpi/sonodem run CASE.toml.
+# Its tests compare with the single-machine build/sonodem when that exists.
+mpi:
+	@./scripts/install-deps.sh --mpi
+	cmake --preset mpi -DSERIAL_SONODEM=$(if $(wildcard build/sonodem),$(CURDIR)/build/sonodem,)
+	cmake --build --preset mpi -j 2
+
+test-mpi: mpi
+	ctest --preset mpi
+
 clean:
-	rm -rf build build-asan out
+	rm -rf build build-asan build-mpi out

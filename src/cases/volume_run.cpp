@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <csignal>
+#include <ctime>
 #include <fstream>
 
 #include "cases/volume.hpp"
@@ -13,6 +14,7 @@
 #include "io/progress.hpp"
 #include "io/run_info.hpp"
 #include "io/volume_outputs.hpp"
+#include "parallel/rank_share.hpp"
 
 namespace sonodem {
 
@@ -42,58 +44,101 @@ class SignalGuard {  // installs the handlers for the duration of a run
 
 }  // namespace
 
-VolumeRun::VolumeRun(const CaseDef& d, fs::path out)
-    : def_(d), dir_(std::move(out)), case_text_(resolved_case_toml(d)), sim_(make_volume_simulation(d)),
+VolumeRun::VolumeRun(const CaseDef& d, const VolumeRunOptions& opt)
+    : def_(d), dir_(opt.dir), case_text_(resolved_case_toml(d)), sim_(make_volume_simulation(d)),
       total_steps_(static_cast<std::int64_t>(std::ceil(d.t_end() / sim_.dt() - 1e-9))),
-      last_checkpoint_(std::chrono::steady_clock::now()) {
+      last_checkpoint_(std::chrono::steady_clock::now()),
+      serial_(opt.comm ? nullptr : std::make_unique<SerialComm>()),
+      comm_(opt.comm ? opt.comm : serial_.get()) {
   sim_.set_tick_limit(total_steps_);
   const auto& r = sim_.particles().radius;
   outputs_ = std::make_unique<VolumeOutputs>(def_, dir_, sim_.dt(), total_steps_, sim_.particles().size(),
                                              *std::min_element(r.begin(), r.end()), *std::max_element(r.begin(), r.end()));
+  outputs_->set_writer(comm_->root());
   sim_.add_observer(outputs_.get());
   const VolumeGeometry g = volume_geometry(def_);
+  if (comm_->size() > 1) {
+    if (def_.integrator.scheme == "averaged")
+      throw ConfigError("integrator.scheme = \"averaged\" runs on one process only: it evaluates the effects itself, "
+                        "and the MPI work share covers the resolved schemes (exponential, verlet)");
+    share_ = std::make_unique<RankShare>(*comm_, Domain(comm_->size(), g.edge_m, opt.bricks), strategy());
+    sim_.set_work_share(share_.get());
+  }
   info_.derived = {{"box_edge_m", g.edge_m},
                    {"wake_cutoff_m", g.cutoff_m},
                    {"verlet_skin_m", g.skin_m},
                    {"dt_s", sim_.dt()},
                    {"total_steps", static_cast<double>(total_steps_)},
                    {"u0_m_s", sim_.physics().field.params().u0_m_s},
-                   {"n0", static_cast<double>(sim_.particles().size())}};
+                   {"n0", static_cast<double>(sim_.particles().size())},
+                   {"mpi_ranks", static_cast<double>(comm_->size())}};
 }
 
+VolumeRun::~VolumeRun() = default;
+
 std::unique_ptr<VolumeRun> VolumeRun::start(const CaseDef& def, const fs::path& dir) {
-  std::unique_ptr<VolumeRun> run(new VolumeRun(def, dir));
-  fs::create_directories(dir);
-  std::ofstream(dir / "case.toml") << run->case_text_;
-  fs::remove(dir / "checkpoint.bin");  // a fresh run: nothing of an earlier one is kept
-  fs::remove_all(dir / "snapshots");
+  VolumeRunOptions opt;
+  opt.dir = dir;
+  return start_ranks(def, opt);
+}
+
+std::unique_ptr<VolumeRun> VolumeRun::resume(const CaseDef& def, const fs::path& dir) {
+  VolumeRunOptions opt;
+  opt.dir = dir;
+  return resume_ranks(def, opt);
+}
+
+std::unique_ptr<VolumeRun> VolumeRun::start_ranks(const CaseDef& def, const VolumeRunOptions& opt) {
+  std::unique_ptr<VolumeRun> run(new VolumeRun(def, opt));
+  if (run->comm_->root()) {
+    fs::create_directories(opt.dir);
+    std::ofstream(opt.dir / "case.toml") << run->case_text_;
+    fs::remove(opt.dir / "checkpoint.bin");  // a fresh run: nothing of an earlier one is kept
+    fs::remove_all(opt.dir / "snapshots");
+  }
   run->outputs_->start(run->sim_);
   return run;
 }
 
-std::unique_ptr<VolumeRun> VolumeRun::resume(const CaseDef& def, const fs::path& dir) {
-  std::unique_ptr<VolumeRun> run(new VolumeRun(def, dir));
-  read_checkpoint(dir / "checkpoint.bin", run->sim_, run->strategy(), *run->outputs_, fnv1a_hash(run->case_text_));
+std::unique_ptr<VolumeRun> VolumeRun::resume_ranks(const CaseDef& def, const VolumeRunOptions& opt) {
+  std::unique_ptr<VolumeRun> run(new VolumeRun(def, opt));
+  read_checkpoint(opt.dir / "checkpoint.bin", run->sim_, run->strategy(), *run->outputs_, fnv1a_hash(run->case_text_));
+  if (run->share_) run->strategy().localize(run->sim_.mutable_neighbour_list());
   return run;
+}
+
+bool VolumeRun::checkpoint_due() const {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - last_checkpoint_).count() >=
+         def_.run.checkpoint_every;
 }
 
 void VolumeRun::step() {
   sim_.step();
-  const auto now = std::chrono::steady_clock::now();
-  if (std::chrono::duration<double>(now - last_checkpoint_).count() >= def_.run.checkpoint_every) {
+  if (comm_->size() == 1 && checkpoint_due()) {
     checkpoint();
     // Counted from the end of the write: a slow disk must not turn every step into a checkpoint.
-    last_checkpoint_ = std::chrono::steady_clock::now();
+    checkpoint_done();
   }
 }
 
+// Collective on several ranks: rank 0 writes one file with the whole state, as one process would.
 void VolumeRun::checkpoint() {
-  write_checkpoint(dir_ / "checkpoint.bin", sim_, strategy(), *outputs_, fnv1a_hash(case_text_));
+  const fs::path file = dir_ / "checkpoint.bin";
+  if (!share_) return write_checkpoint(file, sim_, strategy(), *outputs_, fnv1a_hash(case_text_));
+  GatheredLists full = gather_lists(*comm_, sim_.neighbour_list(), strategy());
+  if (comm_->root()) {
+    std::swap(full.list, sim_.mutable_neighbour_list());
+    std::swap(full.contacts, strategy().mutable_contacts());
+    write_checkpoint(file, sim_, strategy(), *outputs_, fnv1a_hash(case_text_));
+    std::swap(full.list, sim_.mutable_neighbour_list());
+    std::swap(full.contacts, strategy().mutable_contacts());
+  }
+  comm_->barrier();  // the file is complete before any rank goes on (or exits)
 }
 
 void VolumeRun::write_info(const std::string& status) {
   info_.status = status;
-  write_run_json(dir_ / "run.json", def_, info_);
+  if (comm_->root()) write_run_json(dir_ / "run.json", def_, info_);
 }
 
 namespace {
@@ -121,55 +166,86 @@ int drive(VolumeRun& run, const VolumeRunOptions& opt) {
   SignalGuard guard;
   const Simulation& sim = run.sim();
   const std::size_t n0 = static_cast<std::size_t>(run.def().volume.count);
-  Progress progress(opt.quiet, run.def().t_end(), run.total_steps());
+  Comm& comm = run.comm();
+  const bool quiet = opt.quiet || !comm.root();
+  Progress progress(quiet, run.def().t_end(), run.total_steps());
   const auto start = std::chrono::steady_clock::now();
   const std::int64_t first_step = sim.counters().steps;
   const std::uint64_t first_pairs = sim.counters().pair_evaluations;
+  const std::uint64_t first_bytes = comm.bytes_sent;
+  const std::clock_t first_cpu = std::clock();  // this process's CPU time (all its threads)
   run.write_info("running");
   while (!run.complete()) {
     run.step();
     const std::int64_t step = sim.counters().steps;
     progress.update(step, sim.time(), sim.particles().size(), n0);
     // Averaged steps cover several ticks: the interruption is due when a step reaches or passes it.
-    if (opt.interrupt_at_step >= 0 && step >= opt.interrupt_at_step && step - sim.last_step_ticks() < opt.interrupt_at_step)
+    if (opt.interrupt_at_step >= 0 && step >= opt.interrupt_at_step && step - sim.last_step_ticks() < opt.interrupt_at_step &&
+        comm.rank() == comm.size() - 1)
       g_signal = SIGINT;
-    if (g_signal != 0) {
-      const int sig = g_signal;
+    // A signal that reached any rank stops them all at the same step; rank 0's clock decides the
+    // periodic checkpoints of several ranks (one collective call for both).
+    int flags[2] = {static_cast<int>(g_signal), comm.size() > 1 && comm.root() && run.checkpoint_due() ? 1 : 0};
+    if (comm.size() > 1) comm.max(flags, 2);
+    const int sig = flags[0];
+    if (sig != 0) {
       progress.finish();
       run.checkpoint();
       run.write_info("interrupted");
-      fmt::print(stderr, "sonodem: {} at t = {:.6g} s (step {}): checkpoint written; continue with `sonodem resume {}`\n",
-                 sig == SIGINT ? "interrupted" : "terminated", sim.time(), step, run.dir().string());
+      if (comm.root())
+        fmt::print(stderr, "sonodem: {} at t = {:.6g} s (step {}): checkpoint written; continue with `sonodem resume {}`\n",
+                   sig == SIGINT ? "interrupted" : "terminated", sim.time(), step, run.dir().string());
       return 128 + sig;
+    }
+    if (flags[1] != 0) {
+      run.checkpoint();
+      run.checkpoint_done();
     }
   }
   progress.finish();
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const std::uint64_t loop_bytes = comm.sum(comm.bytes_sent - first_bytes);  // all ranks
+  // CPU time of the loop [ms], largest and summed over the ranks: on a shared machine the wall
+  // time says more about the other users than about the program.
+  const auto cpu_ms = static_cast<int>(1e3 * static_cast<double>(std::clock() - first_cpu) / CLOCKS_PER_SEC);
+  const int cpu_max_ms = comm.max(cpu_ms);
+  const std::uint64_t cpu_sum_ms = comm.sum(static_cast<std::uint64_t>(cpu_ms));
   run.checkpoint();
   run.write_info("complete");
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  if (!opt.quiet)
-    print_timing(sim, wall, sim.counters().steps - first_step, sim.counters().pair_evaluations - first_pairs,
-                 sim.particles().size());
-  fmt::print("t = {:g} s: N/N0 = {:.4f} ({} of {} particles, {} merges); outputs in {}\n", sim.time(),
-             static_cast<double>(sim.particles().size()) / static_cast<double>(n0), sim.particles().size(), n0,
-             sim.counters().merges, run.dir().string());
+  const std::int64_t steps_run = sim.counters().steps - first_step;
+  if (!quiet) {
+    print_timing(sim, wall, steps_run, sim.counters().pair_evaluations - first_pairs, sim.particles().size());
+    fmt::print(stderr, "loop CPU time: {:.2f} s on the busiest rank, {:.2f} s over all {} rank(s)\n", cpu_max_ms * 1e-3,
+               static_cast<double>(cpu_sum_ms) * 1e-3, comm.size());
+    if (comm.size() > 1)
+      fmt::print(stderr, "MPI: {} ranks ({}); {:.4g} bytes sent per step by all ranks together\n", comm.size(),
+                 run.share()->domain().describe(),
+                 static_cast<double>(loop_bytes) / static_cast<double>(std::max<std::int64_t>(1, steps_run)));
+  }
+  if (comm.root())
+    fmt::print("t = {:g} s: N/N0 = {:.4f} ({} of {} particles, {} merges); outputs in {}\n", sim.time(),
+               static_cast<double>(sim.particles().size()) / static_cast<double>(n0), sim.particles().size(), n0,
+               sim.counters().merges, run.dir().string());
   return 0;
 }
 
 }  // namespace
 
 int run_volume(const CaseDef& def, const VolumeRunOptions& opt) {
-  const auto run = VolumeRun::start(def, opt.dir);
+  const auto run = VolumeRun::start_ranks(def, opt);
+  if (run->share() && run->comm().root() && !opt.quiet)
+    fmt::print(stderr, "{} ranks: {}\n", run->comm().size(), run->share()->domain().describe());
   return drive(*run, opt);
 }
 
 int resume_volume(const CaseDef& def, const VolumeRunOptions& opt) {
-  const auto run = VolumeRun::resume(def, opt.dir);
+  const auto run = VolumeRun::resume_ranks(def, opt);
   if (run->complete()) {
-    fmt::print("the run in {} is already complete (t = {:g} s)\n", opt.dir.string(), run->sim().time());
+    if (run->comm().root())
+      fmt::print("the run in {} is already complete (t = {:g} s)\n", opt.dir.string(), run->sim().time());
     return 0;
   }
-  if (!opt.quiet)
+  if (!opt.quiet && run->comm().root())
     fmt::print(stderr, "resuming {} at t = {:.6g} s (step {})\n", opt.dir.string(), run->sim().time(),
                run->sim().counters().steps);
   return drive(*run, opt);

@@ -69,7 +69,6 @@ const Rates& Simulation::evaluate_rates(double t_field) {
   const EffectContext ctx{p, neighbours_, box_, physics_.gas, physics_.drag, physics_.field, t_field, u,
                           slip_x_, slip_y_, slip_z_};
   for (const auto& effect : physics_.effects) effect->accumulate(ctx, sums_);
-  counters_.pair_evaluations += sums_.pair_evaluations;
 
   rates_.resize(n);
   const double target = physics_.entrainment.target_factor();
@@ -85,6 +84,8 @@ const Rates& Simulation::evaluate_rates(double t_field) {
     rates_.ay[i] = sums_.fy[i] * inv_mass;
     rates_.az[i] = sums_.fz[i] * inv_mass;
   }
+  if (share_) share_->share_rates(rates_, sums_.pair_evaluations);
+  counters_.pair_evaluations += sums_.pair_evaluations;
   return rates_;
 }
 
@@ -103,6 +104,7 @@ void Simulation::resolve_contacts() {
     double first_contact = 0.0;
     auto pairs = integrator_->contacts(*this, &first_contact);
     if (!pairs.empty()) contact_time_ = first_contact;
+    if (share_) share_->share_pairs(pairs);
     MergeMap map;
     // A merged sphere can overlap a third particle: repeat until no overlap is left (docs/model.md 8).
     while (!pairs.empty()) {
@@ -111,6 +113,7 @@ void Simulation::resolve_contacts() {
       counters_.merges += static_cast<std::int64_t>(merged.size());
       for (auto& e : merged) events.push_back(std::move(e));
       pairs = find_overlaps(particles_, box_, strategy_->contact_candidates());
+      if (share_) share_->share_pairs(pairs);
     }
   }
   if (events.empty()) return;

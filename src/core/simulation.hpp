@@ -13,6 +13,7 @@
 #include "core/integrator.hpp"
 #include "core/neighbours.hpp"
 #include "core/physics_set.hpp"
+#include "core/work_share.hpp"
 
 namespace sonodem {
 
@@ -138,6 +139,8 @@ class Simulation {
   // Rates at the current state with u_ac at t_field_s (the neighbour list must be current).
   const Rates& evaluate_rates(double t_field_s);
   PhaseTimes& mutable_phase_times() { return times_; }
+  // Shares rates and contacts with other processes (MPI runs); nullptr: a single process.
+  void set_work_share(WorkShare* share) { share_ = share; }
 
  private:
   void resolve_contacts();
@@ -153,6 +156,7 @@ class Simulation {
   std::unique_ptr<NeighbourStrategy> strategy_;
   NeighbourList neighbours_;
   std::vector<Observer*> observers_;
+  WorkShare* share_ = nullptr;
   SimulationCounters counters_;
   PhaseTimes times_;
   // Scratch reused every step (no allocation on the hot path).

@@ -52,6 +52,7 @@ void VolumeOutputs::open_files(bool truncate) {
 }
 
 void VolumeOutputs::start(const Simulation& sim) {
+  if (!writer_) return;
   open_files(true);
   series_ << "t,n,n_over_n0,total_volume,mean_radius,max_radius,merges\n";
   distribution_ << "t,bin,r_lo_m,r_hi_m,count\n";
@@ -62,6 +63,7 @@ void VolumeOutputs::start(const Simulation& sim) {
 }
 
 void VolumeOutputs::on_step(const Simulation& sim) {
+  if (!writer_) return;
   const std::int64_t step = sim.counters().steps, covered = sim.last_step_ticks();
   if (due(step, covered, row_stride_, total_steps_)) write_row(sim);
   if (due(step, covered, hist_stride_, total_steps_)) write_distribution(sim);
@@ -165,6 +167,7 @@ void VolumeOutputs::load(std::istream& in) {
 }
 
 void VolumeOutputs::restore_files() {
+  if (!writer_) return;
   series_.close();
   distribution_.close();
   // Rows written after the checkpoint are dropped; the resumed run writes them again.

@@ -30,6 +30,8 @@ class VolumeOutputs final : public Observer {
   void load(std::istream& in);   // reads the recorded sizes and checks the files against them
   void restore_files();          // after load: truncates the files to the recorded sizes
   const std::vector<double>& bin_edges() const { return edges_; }
+  // Off on every MPI rank but the first: the outputs are followed but no file is touched.
+  void set_writer(bool on) { writer_ = on; }
 
  private:
   void write_row(const Simulation& sim);
@@ -46,6 +48,7 @@ class VolumeOutputs final : public Observer {
   std::ofstream series_, distribution_;
   std::vector<double> snapshot_times_;
   std::uint64_t pending_series_size_ = 0, pending_distribution_size_ = 0;
+  bool writer_ = true;  // false on MPI ranks other than 0: they write no files
 };
 
 // The output files do not match a checkpoint (shorter or missing): bad input to resume (exit 2).
