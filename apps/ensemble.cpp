@@ -1,7 +1,5 @@
 // sonodem ensemble: independent volume runs across groups of ranks, one summary and one plot.
 #include <fmt/format.h>
-#include <spawn.h>
-#include <sys/wait.h>
 
 #include <algorithm>
 #include <fstream>
@@ -13,25 +11,10 @@
 #include "io/config.hpp"
 #include "parallel/comm.hpp"
 
-extern char** environ;
-
 namespace sonodem::app {
 
 namespace fs = std::filesystem;
 
-namespace {
-// Starts the program with an argument vector, no shell (paths may hold any character).
-int spawn_and_wait(const std::vector<std::string>& argv) {
-  std::vector<char*> args;
-  for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
-  args.push_back(nullptr);
-  pid_t pid = 0;
-  if (posix_spawn(&pid, args[0], nullptr, nullptr, args.data(), environ) != 0) return 127;
-  int status = 0;
-  if (waitpid(pid, &status, 0) < 0) return 127;
-  return WIFEXITED(status) ? WEXITSTATUS(status) : 128;
-}
-}  // namespace
 
 int cmd_ensemble(const EnsembleOptions& e, const CommonOptions& opt) {
   SerialComm serial;
@@ -77,10 +60,8 @@ int cmd_ensemble(const EnsembleOptions& e, const CommonOptions& opt) {
   for (const auto& m : members) list << m.dir.string() << ',' << m.seed << ',' << m.value << '\n';
   fmt::print("summary: {} ({} rows)\n", (e.dir / "summary.csv").string(), rows);
   if (e.plot) {
-    const int plot = spawn_and_wait({"/usr/bin/python3", (source_dir() / "scripts/plot_ensemble.py").string(),
-                                     e.dir.string(), key});
-    if (plot != 0) {
-      fmt::print(stderr, "sonodem: error: plotting failed (exit {}; needs /usr/bin/python3 with matplotlib)\n", plot);
+    if (run_python(source_dir() / "scripts/plot_ensemble.py", {e.dir.string(), key}) != 0) {
+      fmt::print(stderr, "sonodem: error: plotting failed (needs /usr/bin/python3 with matplotlib)\n");
       return status != 0 ? status : 1;
     }
     fmt::print("plot: {}\n", (e.dir / "ensemble.png").string());
