@@ -14,6 +14,7 @@
 #include "cases/volume.hpp"
 #include "cases/volume_run.hpp"
 #include "core/averaged_integrator.hpp"
+#include "run_helpers.hpp"
 #include "helpers.hpp"
 #include "io/checkpoint.hpp"
 #include "io/config.hpp"
@@ -120,22 +121,6 @@ TEST(Averaged, VolumeStateIndependentOfThreadCount) {
 }
 
 TEST(Averaged, VolumeResumeEqualsUninterrupted) {
-  const CaseDef def = dense_averaged(0.004);
-  // One directory per process: /tmp is shared with other checkouts' test runs.
-  const std::filesystem::path base =
-      std::filesystem::temp_directory_path() / ("sonodem_test_resume_averaged_" + std::to_string(::getpid()));
-  std::filesystem::remove_all(base);
-  ASSERT_EQ(run_volume(def, {base / "full", true, -1}), 0);
-  ASSERT_EQ(run_volume(def, {base / "cut", true, 2}), 130);
-  ASSERT_EQ(resume_volume(def, {base / "cut", true, 4}), 130);
-  ASSERT_EQ(resume_volume(def, {base / "cut", true, -1}), 0);
-  auto text = [](const std::filesystem::path& f) {
-    std::ifstream in(f, std::ios::binary);
-    std::ostringstream s;
-    s << in.rdbuf();
-    return s.str();
-  };
-  for (const char* f : {"timeseries.csv", "size_distribution.csv", "checkpoint.bin"})
-    EXPECT_EQ(text(base / "full" / f), text(base / "cut" / f)) << f;
-  std::filesystem::remove_all(base);
+  const auto full = test::expect_resume_equals_uninterrupted(dense_averaged(0.004), 2, 4, "sonodem_test_resume_averaged");
+  std::filesystem::remove_all(full.parent_path());
 }

@@ -6,21 +6,15 @@
 #include <fstream>
 
 #include "io/config.hpp"
+#include "run_helpers.hpp"
 
 using namespace sonodem;
+using sonodem::test::error_of;
 
 namespace {
 const std::string kExample = SONODEM_SOURCE_DIR "/examples/gonzalez2003/pairs.toml";
 const std::string kMinimal = "[acoustic]\nfrequency = 700\nu0 = 0.44\n";
 
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const ConfigError& e) {
-    return e.what();
-  }
-  return "";
-}
 std::string parse_error(const std::string& text) {
   return error_of([&] { validate(parse_case_text(text, "case.toml")); });
 }

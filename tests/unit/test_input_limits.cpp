@@ -9,21 +9,15 @@
 #include "cases/pair_sweep.hpp"
 #include "cases/volume.hpp"
 #include "io/config.hpp"
+#include "run_helpers.hpp"
 
 using namespace sonodem;
+using sonodem::test::error_of;
 
 namespace {
 const std::string kExample = SONODEM_SOURCE_DIR "/examples/gonzalez2003/pairs.toml";
 const std::string kVolume = SONODEM_SOURCE_DIR "/examples/flyash/145dB_333_a720.toml";
 
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const ConfigError& e) {
-    return e.what();
-  }
-  return "";
-}
 std::string set_error(const std::vector<std::string>& sets, const std::string& file = kExample) {
   return error_of([&] { load_case(file, sets); });
 }

@@ -17,6 +17,7 @@
 #include "cases/volume_run.hpp"
 #include "core/verlet_list.hpp"
 #include "helpers.hpp"
+#include "run_helpers.hpp"
 #include "io/checkpoint.hpp"
 #include "io/config.hpp"
 
@@ -208,22 +209,9 @@ TEST(Volume, RadiationPressureSumsWithVerletListEqualBruteForce) {
 }
 
 TEST(Volume, ResumeEqualsUninterrupted) {
-  const CaseDef def = dense_case(800);
-  const std::filesystem::path base = std::filesystem::temp_directory_path() / "sonodem_test_resume";
-  std::filesystem::remove_all(base);
-  ASSERT_EQ(run_volume(def, {base / "full", true, -1}), 0);
-  ASSERT_EQ(run_volume(def, {base / "cut", true, 333}), 130);  // as after SIGINT
-  ASSERT_EQ(resume_volume(def, {base / "cut", true, 601}), 130);  // interrupted twice
-  ASSERT_EQ(resume_volume(def, {base / "cut", true, -1}), 0);
-  auto text = [](const std::filesystem::path& f) {
-    std::ifstream in(f, std::ios::binary);
-    std::ostringstream s;
-    s << in.rdbuf();
-    return s.str();
-  };
-  for (const char* f : {"timeseries.csv", "size_distribution.csv", "checkpoint.bin"})
-    EXPECT_EQ(text(base / "full" / f), text(base / "cut" / f)) << f;
-  EXPECT_NE(text(base / "full" / "timeseries.csv").find(",400,1,"), std::string::npos);  // the t = 0 row
+  const auto full = test::expect_resume_equals_uninterrupted(dense_case(800), 333, 601, "sonodem_test_resume");
+  EXPECT_NE(test::file_text(full / "timeseries.csv").find(",400,1,"), std::string::npos);  // the t = 0 row
+  std::filesystem::remove_all(full.parent_path());
 }
 
 TEST(Volume, GeometryFromCountAndConcentration) {
