@@ -27,8 +27,10 @@ static void BM_WakePairReference(benchmark::State& state) {
 }
 BENCHMARK(BM_WakePairReference);
 
-// N particles, every other particle a partner (all pairs, open box): the bare gather kernel.
-static void BM_WakeKernelAllPairs(benchmark::State& state) {
+namespace {
+// N fly-ash particles in an open millimetre cube, every other particle a partner (all pairs), with
+// one wake effect: the gather kernel as the step runs it, in pairs per second.
+void all_pairs_wake(benchmark::State& state, std::unique_ptr<Effect> wake) {
   const auto n = static_cast<std::size_t>(state.range(0));
   std::mt19937_64 rng(2);
   std::uniform_real_distribution<double> u(0.0, 1e-3), v(-0.05, 0.05);
@@ -37,30 +39,23 @@ static void BM_WakeKernelAllPairs(benchmark::State& state) {
   PhysicsSet ps;
   ps.field = AcousticField(AcousticParams{1400.0, 1.218, WaveKind::travelling, 0.0}, ps.gas);
   ps.drag = Drag::make(DragLaw::oseen, ps.gas);
-  ps.effects.push_back(std::make_unique<Wake>(WakeParams{TangentialConvention::paper, 0.0}));
+  ps.effects.push_back(std::move(wake));
   Simulation sim(std::move(p), Box::open(), std::move(ps), IntegratorKind::exponential, 1e-6);
   for (auto _ : state) sim.evaluate(0.0);
   state.counters["pairs/s"] = benchmark::Counter(static_cast<double>(sim.counters().pair_evaluations),
                                                  benchmark::Counter::kIsRate);
 }
+}  // namespace
+
+static void BM_WakeKernelAllPairs(benchmark::State& state) {
+  all_pairs_wake(state, std::make_unique<Wake>(WakeParams{TangentialConvention::paper, 0.0}));
+}
 BENCHMARK(BM_WakeKernelAllPairs)->Arg(256)->Arg(1024)->Unit(benchmark::kMicrosecond);
 
 // The same particles with wake.model = "streaming" (docs/model.md 5.2); range(1) = 1 adds u1.
 static void BM_StreamingWakeKernelAllPairs(benchmark::State& state) {
-  const auto n = static_cast<std::size_t>(state.range(0));
-  std::mt19937_64 rng(2);
-  std::uniform_real_distribution<double> u(0.0, 1e-3), v(-0.05, 0.05);
-  Particles p;
-  for (std::size_t i = 0; i < n; ++i) p.push_back({u(rng), u(rng), u(rng)}, {v(rng), v(rng), v(rng)}, 0.8e-6, 2236.66, i);
-  PhysicsSet ps;
-  ps.field = AcousticField(AcousticParams{1400.0, 1.218, WaveKind::travelling, 0.0}, ps.gas);
-  ps.drag = Drag::make(DragLaw::oseen, ps.gas);
-  ps.effects.push_back(
-      std::make_unique<StreamingWake>(StreamingWakeParams{0.0, state.range(1) != 0, default_streaming_table()}));
-  Simulation sim(std::move(p), Box::open(), std::move(ps), IntegratorKind::exponential, 1e-6);
-  for (auto _ : state) sim.evaluate(0.0);
-  state.counters["pairs/s"] = benchmark::Counter(static_cast<double>(sim.counters().pair_evaluations),
-                                                 benchmark::Counter::kIsRate);
+  all_pairs_wake(state, std::make_unique<StreamingWake>(
+                            StreamingWakeParams{0.0, state.range(1) != 0, default_streaming_table()}));
 }
 BENCHMARK(BM_StreamingWakeKernelAllPairs)->Args({256, 0})->Args({1024, 0})->Args({1024, 1})->Unit(benchmark::kMicrosecond);
 
