@@ -19,6 +19,9 @@ std::shared_ptr<const streaming::StreamingTable> default_streaming_table() {
   return table;
 }
 
+// docs/model.md 5.2: the source of sphere j from its lone-particle slip S_j = (1 - mu_j) U_a [m/s],
+// with eps = |S_j|/(omega R_j), M2 = omega R_j^2/nu, delta = sqrt(2 nu/omega) [m] and the scale
+// W Re [m/s] of the table's normalised mean field.
 StreamingSource make_streaming_source(double radius_m, double density_kg_m3, const Gas& gas, const AcousticField& field,
                                       const streaming::StreamingTable& table) {
   using cd = std::complex<double>;
@@ -46,6 +49,7 @@ StreamingSource make_streaming_source(double radius_m, double density_kg_m3, con
   return s;
 }
 
+// docs/model.md 5.2: w = u_s(r) + u1(r, t) [m/s] at r = x_i - x_j [m] and phase omega t [rad].
 Vec3 streaming_wake_velocity(const Vec3& r, const StreamingSource& s, double omega_t, bool first_order) {
   const double rr = norm(r);
   if (rr == 0.0 || s.w_re_m_s == 0.0) return {};
