@@ -25,6 +25,12 @@ void evaluate_alone(benchmark::State& state, std::vector<std::string> sets) {
 
 static void BM_VolumeEffect_Wake(benchmark::State& s) { evaluate_alone(s, {"wake.tangential=oseen"}); }
 BENCHMARK(BM_VolumeEffect_Wake)->Unit(benchmark::kMicrosecond);
+static void BM_VolumeEffect_StreamingWake(benchmark::State& s) { evaluate_alone(s, {"wake.model=streaming"}); }
+BENCHMARK(BM_VolumeEffect_StreamingWake)->Unit(benchmark::kMicrosecond);
+static void BM_VolumeEffect_StreamingWakeMeanOnly(benchmark::State& s) {
+  evaluate_alone(s, {"wake.model=streaming", "wake.first_order=false"});
+}
+BENCHMARK(BM_VolumeEffect_StreamingWakeMeanOnly)->Unit(benchmark::kMicrosecond);
 static void BM_VolumeEffect_RadiationViscous(benchmark::State& s) {
   evaluate_alone(s, {"wake.enabled=false", "radiation_pressure.enabled=true"});
 }

@@ -56,7 +56,7 @@ Vec3 streaming_wake_velocity(const Vec3& r, const StreamingSource& s, double ome
   const Vec3 e_r = r / rr;
   const double c = e_r.x;  // cos theta from e_x
   // Both parts as u_r e_r + v (c e_r - e_x), v = u_theta / sin(theta): no division by sin.
-  const streaming::PolarVelocity m = s.mean.at(rr / s.delta_m, c);
+  const streaming::PolarVelocity m = s.mean.axial(rr / s.delta_m, c);
   double u_r = s.w_re_m_s * m.u_r, v = s.w_re_m_s * m.u_theta;
   if (first_order) {
     const double x = rr / s.radius_m;  // psi_D = D(x) sin^2: u_r = 2 c D / x^2, v = -D'(x) / x
@@ -69,30 +69,94 @@ Vec3 streaming_wake_velocity(const Vec3& r, const StreamingSource& s, double ome
   return (u_r + v * c) * e_r - Vec3{v, 0.0, 0.0};
 }
 
-const StreamingSource& StreamingWake::source(double radius_m, double density, const EffectContext& ctx) const {
-  const auto key = std::make_pair(radius_m, density);
-  auto it = cache_.find(key);
-  if (it == cache_.end())
-    it = cache_.emplace(key, make_streaming_source(radius_m, density, ctx.gas, ctx.field, *params_.table)).first;
+// The normalised mean field of the class (density, radius bin) of a source: built once, its rows
+// appended to the pool the row kernel reads.
+const StreamingWake::Class& StreamingWake::class_of(double radius_m, double density, const EffectContext& ctx) const {
+  const streaming::StreamingTable& table = *params_.table;
+  if (pool_.empty()) pool_.assign(static_cast<std::size_t>(2 * kRowModes * table.eta_points()), 0.0);
+  const long bin = std::lround(std::log(radius_m) / kRadiusBin);
+  const auto key = std::make_pair(density, bin);
+  auto it = classes_.find(key);
+  if (it == classes_.end()) {
+    const double centre_m = std::exp(kRadiusBin * static_cast<double>(bin));
+    const StreamingSource c = make_streaming_source(centre_m, density, ctx.gas, ctx.field, table);
+    Class k{make_mean_rows(c.mean, table.eta_min(), table.eta_step()), static_cast<std::int64_t>(pool_.size())};
+    pool_.insert(pool_.end(), k.rows.data.begin(), k.rows.data.end());
+    it = classes_.emplace(key, std::move(k)).first;
+  }
   return it->second;
 }
 
+StreamingWake::Source StreamingWake::make_source(double radius_m, double density, const EffectContext& ctx) const {
+  const StreamingSource s = make_streaming_source(radius_m, density, ctx.gas, ctx.field, *params_.table);
+  Source out;
+  out.radius_m = radius_m;
+  out.density = density;
+  out.w_re_m_s = s.w_re_m_s;
+  out.slip = s.slip;
+  const double r_over_delta = radius_m / s.delta_m;
+  out.a_scaled = s.first.a() * (r_over_delta * r_over_delta * r_over_delta);
+  out.b_scaled = s.first.b() * (r_over_delta * r_over_delta);
+  if (s.w_re_m_s > 0.0) {
+    const Class& c = class_of(radius_m, density, ctx);
+    out.mean = &c.rows;
+    out.offset = c.offset;
+  }
+  return out;
+}
+
+// The time-dependent source terms of every particle at the phase omega t_field.
+void StreamingWake::update_sources(const EffectContext& ctx) const {
+  const Particles& p = ctx.particles;
+  const std::size_t n = p.size();
+  sources_.resize(n); terms_.resize(n);
+  records_.resize(8 * n + 8);
+  double* rec = aligned_records();
+  const std::complex<double> phase = std::exp(std::complex<double>(0.0, -ctx.field.omega() * ctx.t_field));
+  for (std::size_t j = 0; j < n; ++j) {
+    Source& s = sources_[j];
+    if (s.radius_m != p.radius[j] || s.density != p.density[j]) s = make_source(p.radius[j], p.density[j], ctx);
+    const std::complex<double> amp = s.slip * phase, alpha = amp * s.a_scaled, beta = amp * s.b_scaled;
+    terms_[j] = {s.mean, s.w_re_m_s, alpha.real(), beta.real(), beta.imag()};
+    double* r = rec + 8 * j;
+    r[0] = p.x[j]; r[1] = p.y[j]; r[2] = p.z[j]; r[3] = static_cast<double>(s.offset);
+    r[4] = s.w_re_m_s; r[5] = alpha.real(); r[6] = beta.real(); r[7] = beta.imag();
+  }
+}
+
+double* StreamingWake::aligned_records() const {
+  const auto misalign = (reinterpret_cast<std::uintptr_t>(records_.data()) / 8) % 8;
+  return records_.data() + (8 - misalign) % 8;
+}
+
+// docs/model.md 5.2: the wake of every partner j at i, u_s + u1 [m/s], at the phase omega t_field.
 void StreamingWake::accumulate(const EffectContext& ctx, EffectSums& sums) const {
   const Particles& p = ctx.particles;
-  per_particle_.resize(p.size());
-  for (std::size_t j = 0; j < p.size(); ++j) per_particle_[j] = &source(p.radius[j], p.density[j], ctx);
-  const double omega_t = ctx.field.omega() * ctx.t_field, rc2 = params_.cutoff_m * params_.cutoff_m;
+  update_sources(ctx);
+  const streaming::StreamingTable& table = *params_.table;
+  const double inv_delta = 1.0 / std::sqrt(2.0 * ctx.gas.kinematic_viscosity() / ctx.field.omega());
+  const double rc2 = params_.cutoff_m * params_.cutoff_m;
+  const bool first = params_.first_order, rows_kernel = table.even_modes() == kRowModes;
+  const NeighbourList& nl = ctx.neighbours;
+  const StreamingRowData d{nl.partners(), nl.shift_x(), nl.shift_y(), nl.shift_z(), aligned_records(), pool_.data(), table.eta_points(), table.eta_min(), 1.0 / table.eta_step(), table.eta_step(),
+                           first ? &FirstOrderTable::instance() : nullptr, inv_delta, rc2};
   std::uint64_t count = 0;
 #pragma omp parallel for schedule(dynamic, 16) reduction(+ : count) if (p.size() > 256)
   for (std::size_t i = 0; i < p.size(); ++i) {
-    Vec3 sum;
-    ctx.neighbours.for_each_partner(i, [&](std::uint32_t j, const Vec3& shift) {
-      const Vec3 r = p.position(i) - (p.position(j) + shift);
-      if (rc2 > 0.0 && dot(r, r) > rc2) return;
-      sum += streaming_wake_velocity(r, *per_particle_[j], omega_t, params_.first_order);
-      ++count;
-    });
-    sums.wx[i] += sum.x; sums.wy[i] += sum.y; sums.wz[i] += sum.z;
+    double w[3] = {0.0, 0.0, 0.0};
+    if (rows_kernel) {
+      count += streaming_row(d, p.x[i], p.y[i], p.z[i], nl.begin(i), nl.end(i), w);
+    } else {  // other mode counts: the scalar form, entry by entry
+      const Vec3 xi = p.position(i);
+      nl.for_each_partner(i, [&](std::uint32_t j, const Vec3& shift) {
+        const Vec3 r = xi - (p.position(j) + shift);
+        if (rc2 > 0.0 && dot(r, r) > rc2) return;
+        const Vec3 u = streaming_pair_velocity(r, terms_[j], inv_delta, first);
+        w[0] += u.x; w[1] += u.y; w[2] += u.z;
+        ++count;
+      });
+    }
+    sums.wx[i] += w[0]; sums.wy[i] += w[1]; sums.wz[i] += w[2];
   }
   sums.pair_evaluations += count;
 }

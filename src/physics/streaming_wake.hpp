@@ -11,10 +11,12 @@
 // Summed like the quasi-steady wake: first-order superposition, cutoff r_c, periodic images.
 #include <complex>
 #include <map>
+#include <vector>
 #include <memory>
 #include <string>
 
 #include "physics/effect.hpp"
+#include "physics/streaming_wake_kernel.hpp"
 #include "streaming/streaming_table.hpp"
 #include "streaming/unsteady_stokes.hpp"
 
@@ -41,6 +43,7 @@ StreamingSource make_streaming_source(double radius_m, double density_kg_m3, con
 // Wake velocity [m/s] at r = x_i - x_j [m] and time t [s] (omega t is the acoustic phase).
 Vec3 streaming_wake_velocity(const Vec3& r, const StreamingSource& s, double omega_t, bool first_order);
 
+// The effect: sums streaming_pair_velocity (streaming_wake_kernel.hpp) over the neighbour list.
 class StreamingWake final : public Effect {
  public:
   explicit StreamingWake(StreamingWakeParams p) : params_(std::move(p)) {}
@@ -48,10 +51,28 @@ class StreamingWake final : public Effect {
   void accumulate(const EffectContext& ctx, EffectSums& sums) const override;
 
  private:
-  const StreamingSource& source(double radius_m, double density, const EffectContext& ctx) const;
+  // Per particle, what does not change with time: kept while its radius and density stay.
+  struct Source {
+    double radius_m = -1.0, density = -1.0;
+    double w_re_m_s = 0.0;
+    std::complex<double> slip, a_scaled, b_scaled;  // S [m/s]; A (R/delta)^3, B (R/delta)^2
+    const MeanRows* mean = nullptr;                 // its class (null: W = 0)
+    std::int64_t offset = 0;                        // the class's rows in pool_ (0: the zero class)
+  };
+  struct Class {
+    MeanRows rows;
+    std::int64_t offset = 0;
+  };
+  Source make_source(double radius_m, double density, const EffectContext& ctx) const;
+  const Class& class_of(double radius_m, double density, const EffectContext& ctx) const;
+  void update_sources(const EffectContext& ctx) const;
+  double* aligned_records() const;
   StreamingWakeParams params_;
-  mutable std::map<std::pair<double, double>, StreamingSource> cache_;  // (radius, density)
-  mutable std::vector<const StreamingSource*> per_particle_;
+  mutable std::map<std::pair<double, long>, Class> classes_;  // (density, radius bin)
+  mutable std::vector<double> pool_;                          // every class's rows, after a zero class
+  mutable std::vector<Source> sources_;
+  mutable std::vector<StreamingSourceTerms> terms_;
+  mutable std::vector<double> records_;  // StreamingRowData::records, 8 per particle (+ alignment)
 };
 
 // The table shipped with the sources (data/streaming_table.csv), loaded once.

@@ -203,6 +203,11 @@ NormalisedStreaming::NormalisedStreaming(Eigen::MatrixXd g, double eta_min, doub
 }
 
 PolarVelocity NormalisedStreaming::at(double rho, double mu) const {
+  const PolarVelocity a = axial(rho, mu);
+  return {a.u_r, std::sqrt(std::max(0.0, 1.0 - mu * mu)) * a.u_theta};
+}
+
+PolarVelocity NormalisedStreaming::axial(double rho, double mu) const {
   if (!(rho > 0.0) || rho >= rho_max_) return {};
   const double x = (std::log(rho) - eta_min_) / h_;
   if (x < 0.0) return {};
@@ -225,7 +230,7 @@ PolarVelocity NormalisedStreaming::at(double rho, double mu) const {
     st += (d00 * g0 + d10 * q0 + d01 * g1 + d11 * q1) * dp[n];
   }
   const double inv = 1.0 / (rho * rho);
-  return {sr * inv, -std::sqrt(std::max(0.0, 1.0 - mu * mu)) * st * inv};
+  return {sr * inv, -st * inv};
 }
 
 }  // namespace sonodem::streaming

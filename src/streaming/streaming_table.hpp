@@ -53,6 +53,7 @@ class StreamingTable {
   double eta_min() const { return eta_min_; }
   double eta_step() const { return eta_step_; }
   int eta_points() const { return eta_points_; }
+  int even_modes() const { return even_modes_; }
 
  private:
   std::vector<double> eps_, m2_;
@@ -67,7 +68,11 @@ class NormalisedStreaming {
   NormalisedStreaming() = default;
   NormalisedStreaming(Eigen::MatrixXd g, double eta_min, double eta_step);
   PolarVelocity at(double rho, double mu) const;
+  // u_r and v = u_theta / sin(theta) (the form the Cartesian wake needs; no division by sin).
+  PolarVelocity axial(double rho, double mu) const;
   double rho_max() const { return rho_max_; }
+  const Eigen::MatrixXd& modes() const { return g_; }
+  const Eigen::MatrixXd& mode_derivatives() const { return gp_; }  // dG_n/deta
 
  private:
   Eigen::MatrixXd g_, gp_;

@@ -29,6 +29,8 @@ class UnsteadyStokes {
   cd force_over_6pi_eta_r() const; // from the wall vorticity
   cd force_landau_lifshitz() const; // LL's closed form (an independent check of the above)
   double delta() const { return delta_; }
+  cd a() const { return a_; }  // the dipole coefficient A (per unit U0)
+  cd b() const { return b_; }  // the coefficient B of h(r)
 
  private:
   cd h(double r) const;

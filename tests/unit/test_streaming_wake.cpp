@@ -2,6 +2,7 @@
 // the streaming-wake effect (fore-aft symmetry of u_s, the first-order part, the case key).
 #include <gtest/gtest.h>
 
+#include <iostream>
 #include <numbers>
 
 #include "helpers.hpp"
@@ -95,5 +96,123 @@ TEST(StreamingUnsteadyStokes, CombinedDisturbanceMatchesSeparate) {
     s.disturbance_and_derivative(r, d, d_r);
     EXPECT_LT(std::abs(d - s.disturbance(r)), 1e-12 * (std::abs(d) + 1.0));
     EXPECT_LT(std::abs(d_r - s.disturbance_r(r)), 1e-12 * (std::abs(d_r) + 1.0));
+  }
+}
+
+// The Cartesian wake of the mean part, read back in polar components, is the table's field at
+// every angle (u_theta carries its sin(theta); the Cartesian form must not add another).
+TEST(StreamingWake, MeanPartPolarComponentsEqualTheTable) {
+  const StreamingSource s = table1_source();
+  for (double theta_deg : {10.0, 30.0, 45.0, 60.0, 80.0, 100.0, 135.0}) {
+    const double th = theta_deg * std::numbers::pi / 180.0, rr = 90e-6;
+    const Vec3 e_r{std::cos(th), 0.0, std::sin(th)}, e_t{-std::sin(th), 0.0, std::cos(th)};
+    const Vec3 w = streaming_wake_velocity(rr * e_r, s, 0.0, false);
+    const PolarVelocity m = s.mean.at(rr / s.delta_m, std::cos(th));
+    const double scale = s.w_re_m_s * (std::abs(m.u_r) + std::abs(m.u_theta));
+    EXPECT_NEAR(dot(w, e_r), s.w_re_m_s * m.u_r, 1e-12 * scale) << theta_deg;
+    EXPECT_NEAR(dot(w, e_t), s.w_re_m_s * m.u_theta, 1e-12 * scale) << theta_deg;
+  }
+}
+
+namespace {
+// Source terms of the pair kernel for source s at phase omega t, with the mean rows given.
+StreamingSourceTerms terms_of(const StreamingSource& s, const MeanRows* rows, double omega_t) {
+  const double q = s.radius_m / s.delta_m;
+  const std::complex<double> amp = s.slip * std::exp(std::complex<double>(0.0, -omega_t));
+  const std::complex<double> alpha = amp * s.first.a() * (q * q * q), beta = amp * s.first.b() * (q * q);
+  return {rows, s.w_re_m_s, alpha.real(), beta.real(), beta.imag()};
+}
+}  // namespace
+
+// The universal first-order functions: the table against the closed form (absolute error against
+// their rho -> 0 value 1/(1 - i), |.| = 0.71, which the dipole term alpha matches), and the limit.
+TEST(StreamingKernel, FirstOrderTableMatchesClosedForm) {
+  const FirstOrderTable& t = FirstOrderTable::instance();
+  for (double rho : {1e-5, 3e-3, 0.07, 0.5, 1.0, 2.3, 7.0, 19.0}) {
+    std::complex<double> t1, t2;
+    t.at(std::log(rho), t1, t2);
+    EXPECT_LT(std::abs(t1 - FirstOrderTable::t1_exact(rho)), 2e-5) << rho;
+    EXPECT_LT(std::abs(t2 - FirstOrderTable::t2_exact(rho)), 2e-5) << rho;
+  }
+  EXPECT_LT(std::abs(FirstOrderTable::t1_exact(1e-7) - std::complex<double>(0.5, 0.5)), 1e-6);
+  EXPECT_LT(std::abs(FirstOrderTable::t2_exact(1e-7) - std::complex<double>(0.5, 0.5)), 1e-6);
+}
+
+// The pair kernel against the reference form streaming_wake_velocity, both parts, all around the
+// source, from the sphere's surface to beyond the mean field's end; then a radius off its bin's
+// centre (the class error, |ln R - ln R_c| = kRadiusBin / 2 at most).
+TEST(StreamingKernel, PairKernelMatchesReferenceForm) {
+  const StreamingSource s = table1_source();
+  const MeanRows rows = make_mean_rows(s.mean, table().eta_min(), table().eta_step());
+  double worst = 0.0;
+  for (double r_um : {4.5, 9.0, 30.0, 90.0, 200.0, 700.0, 2000.0})
+    for (double theta_deg : {0.0, 20.0, 70.0, 90.0, 150.0})
+      for (double omega_t : {0.0, 1.1, 4.0}) {
+        const double th = theta_deg * std::numbers::pi / 180.0;
+        const Vec3 r = r_um * 1e-6 * Vec3{std::cos(th), 0.6 * std::sin(th), 0.8 * std::sin(th)};
+        const Vec3 ref = streaming_wake_velocity(r, s, omega_t, true), mean_ref = streaming_wake_velocity(r, s, omega_t, false);
+        const Vec3 got = streaming_pair_velocity(r, terms_of(s, &rows, omega_t), 1.0 / s.delta_m, true);
+        const Vec3 mean = streaming_pair_velocity(r, terms_of(s, &rows, omega_t), 1.0 / s.delta_m, false);
+        EXPECT_LT(norm(mean - mean_ref), 1e-9 * norm(mean_ref) + 1e-18) << r_um << " " << theta_deg;
+        worst = std::max(worst, norm(got - ref) / norm(ref));
+      }
+  EXPECT_LT(worst, 1e-4);  // the first-order table's linear interpolation
+  // The class of a radius 0.25 % off the table1 sphere is built at the sphere's own radius.
+  AcousticParams a;
+  a.frequency_hz = 1000.0;
+  a.u0_m_s = 0.44;
+  const Gas air;
+  const StreamingSource off = make_streaming_source(4e-6 * std::exp(0.5 * kRadiusBin), 2400.0, air, AcousticField(a, air), table());
+  double class_error = 0.0, scale = 0.0;
+  for (double r_um : {9.0, 30.0, 90.0, 200.0, 700.0})
+    for (double theta_deg : {0.0, 45.0, 90.0}) {
+      const double th = theta_deg * std::numbers::pi / 180.0;
+      const Vec3 r = r_um * 1e-6 * Vec3{std::cos(th), std::sin(th), 0.0};
+      const Vec3 ref = streaming_wake_velocity(r, off, 0.0, false);
+      const Vec3 got = streaming_pair_velocity(r, terms_of(off, &rows, 0.0), 1.0 / off.delta_m, false);
+      class_error = std::max(class_error, norm(got - ref));
+      scale = std::max(scale, norm(ref));
+    }
+  EXPECT_LT(class_error, 2e-3 * scale);
+  std::cout << "class error at half a bin: " << class_error / scale << " of the largest |u_s|\n";
+}
+
+// The vectorised row kernel against the scalar pair form over a list of partners of mixed
+// distances (with the cutoff masking some), both parts.
+TEST(StreamingKernel, RowKernelMatchesPairForm) {
+  const StreamingSource s = table1_source();
+  const MeanRows rows = make_mean_rows(s.mean, table().eta_min(), table().eta_step());
+  ASSERT_EQ(rows.modes, kRowModes);
+  std::vector<double> pool(rows.data.size(), 0.0);  // the zero class first, as the effect lays it out
+  pool.insert(pool.end(), rows.data.begin(), rows.data.end());
+  const std::size_t n = 37;
+  std::vector<double> zero(n + 8, 0.0), x(n), y(n), z(n);
+  std::vector<double> storage(8 * n + 8);  // records, 64-byte aligned as the effect lays them out
+  double* rec = storage.data() + (8 - (reinterpret_cast<std::uintptr_t>(storage.data()) / 8) % 8) % 8;
+  std::vector<std::uint32_t> partner(n + 8, 0);
+  const StreamingSourceTerms t = terms_of(s, &rows, 0.7);
+  for (std::size_t k = 0; k < n; ++k) {
+    const double r = 5e-6 * std::pow(1.13, static_cast<double>(k)), th = 0.37 * static_cast<double>(k);
+    x[k] = r * std::cos(th); y[k] = r * std::sin(th) * 0.6; z[k] = r * std::sin(th) * 0.8;
+    const double fields[8] = {x[k], y[k], z[k], static_cast<double>(rows.data.size()), t.w_re_m_s, t.alpha_re, t.beta_re, t.beta_im};
+    std::copy(fields, fields + 8, rec + 8 * k);
+    partner[k] = static_cast<std::uint32_t>(k);
+  }
+  const double rc = 1.2e-3;
+  for (bool first : {false, true}) {
+    StreamingRowData d{partner.data(), zero.data(), zero.data(), zero.data(), rec, pool.data(), rows.rows, rows.eta_min,
+                       1.0 / rows.h, rows.h, first ? &FirstOrderTable::instance() : nullptr, 1.0 / s.delta_m, rc * rc};
+    double w[3];
+    const std::uint64_t count = streaming_row(d, 0.0, 0.0, 0.0, 0, static_cast<std::int64_t>(n), w);
+    Vec3 ref;
+    std::uint64_t ref_count = 0;
+    for (std::size_t k = 0; k < n; ++k) {
+      const Vec3 r{-x[k], -y[k], -z[k]};
+      if (dot(r, r) > rc * rc) continue;
+      ref += streaming_pair_velocity(r, t, 1.0 / s.delta_m, first);
+      ++ref_count;
+    }
+    EXPECT_EQ(count, ref_count);
+    EXPECT_LT(norm(Vec3{w[0], w[1], w[2]} - ref), 1e-9 * norm(ref)) << first;
   }
 }

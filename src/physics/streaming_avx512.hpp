@@ -1,0 +1,34 @@
+#pragma once
+// AVX-512 form of streaming_row (streaming_wake_kernel.hpp; docs/model.md 5.2): eight partners per
+// iteration, gathers for the sources' terms and the two table rows, an inline logarithm. GCC 12
+// does not vectorise the portable loop (its if-conversion gives up on this body), so without this
+// file the streaming wake runs scalar. Same formulas and masks as the portable loop; the test
+// StreamingKernel.RowKernelMatchesPairForm covers whichever is compiled.
+#if defined(__AVX512F__) && defined(__AVX512DQ__) && !defined(SONODEM_NO_AVX512)
+#define SONODEM_STREAMING_AVX512 1
+#include <immintrin.h>
+
+#include <cstdint>
+
+namespace sonodem::avx512 {
+
+// ln(x) for positive normal x: x = m 2^e with m in [sqrt(1/2), sqrt(2)), ln m = 2 atanh(s),
+// s = (m - 1)/(m + 1), |s| <= 0.172, the odd series to s^21 (relative error below 1e-16).
+inline __m512d log_positive(__m512d x) {
+  __m512d e = _mm512_getexp_pd(x);
+  __m512d m = _mm512_getmant_pd(x, _MM_MANT_NORM_1_2, _MM_MANT_SIGN_zero);
+  const __mmask8 big = _mm512_cmp_pd_mask(m, _mm512_set1_pd(1.4142135623730951), _CMP_GT_OQ);
+  m = _mm512_mask_mul_pd(m, big, m, _mm512_set1_pd(0.5));
+  e = _mm512_mask_add_pd(e, big, e, _mm512_set1_pd(1.0));
+  const __m512d one = _mm512_set1_pd(1.0);
+  const __m512d s = _mm512_div_pd(_mm512_sub_pd(m, one), _mm512_add_pd(m, one)), s2 = _mm512_mul_pd(s, s);
+  __m512d p = _mm512_set1_pd(1.0 / 21.0);
+  for (int k = 19; k >= 1; k -= 2) p = _mm512_fmadd_pd(p, s2, _mm512_set1_pd(1.0 / k));
+  const __m512d ln_m = _mm512_mul_pd(_mm512_add_pd(s, s), p);
+  return _mm512_fmadd_pd(e, _mm512_set1_pd(0.6931471805599453), ln_m);
+}
+
+inline __m512d gather(const double* base, __m512i index) { return _mm512_i64gather_pd(index, base, 8); }
+
+}  // namespace sonodem::avx512
+#endif

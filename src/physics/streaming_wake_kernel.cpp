@@ -1,0 +1,320 @@
+#include "physics/streaming_wake_kernel.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <initializer_list>
+
+#include "core/neighbours.hpp"
+#include "physics/streaming_avx512.hpp"
+#include "physics/wake_avx512.hpp"
+
+namespace sonodem {
+
+using cd = std::complex<double>;
+
+MeanRows make_mean_rows(const streaming::NormalisedStreaming& ns, double eta_min, double h) {
+  const Eigen::MatrixXd& g = ns.modes();
+  const Eigen::MatrixXd& gp = ns.mode_derivatives();
+  MeanRows m;
+  m.modes = static_cast<int>(g.cols());
+  m.rows = static_cast<int>(g.rows());
+  m.eta_min = eta_min;
+  m.h = h;
+  m.inv_h = 1.0 / h;
+  m.eta_end = eta_min + h * (m.rows - 1);
+  m.data.resize(static_cast<std::size_t>(2 * m.modes * m.rows));
+  for (int k = 0; k < m.rows; ++k)
+    for (int e = 0; e < m.modes; ++e) {
+      m.data[static_cast<std::size_t>(2 * m.modes * k + e)] = g(k, e);
+      m.data[static_cast<std::size_t>(2 * m.modes * k + m.modes + e)] = gp(k, e);
+    }
+  return m;
+}
+
+// docs/model.md 5.2, first-order part: T1 = rho (1 + q) E, T2 = (1 - i) rho^2 (1 + q + q^2) E,
+// E = exp(-(1 - i) rho), q = 1/((1 - i) rho) (dimensionless).
+cd FirstOrderTable::t1_exact(double rho) {
+  const cd k(1.0, -1.0), q = 1.0 / (k * rho);
+  return rho * (1.0 + q) * std::exp(-k * rho);
+}
+cd FirstOrderTable::t2_exact(double rho) {
+  const cd k(1.0, -1.0), q = 1.0 / (k * rho);
+  return k * rho * rho * (1.0 + q + q * q) * std::exp(-k * rho);
+}
+
+FirstOrderTable::FirstOrderTable() {
+  const int nodes = static_cast<int>(std::lround((kEtaHigh - kEtaLow) / kStep)) + 1;
+  v_.resize(4 * static_cast<std::size_t>(nodes));
+  for (int k = 0; k < nodes; ++k) {
+    const double rho = std::exp(kEtaLow + kStep * k);
+    const cd a = t1_exact(rho), b = t2_exact(rho);
+    v_[4 * k] = a.real(); v_[4 * k + 1] = a.imag(); v_[4 * k + 2] = b.real(); v_[4 * k + 3] = b.imag();
+  }
+}
+
+const FirstOrderTable& FirstOrderTable::instance() {
+  static const FirstOrderTable table;
+  return table;
+}
+
+void FirstOrderTable::at(double eta, cd& t1, cd& t2) const {
+  const double x = (eta - kEtaLow) * (1.0 / kStep);
+  if (x <= 0.0) { t1 = t2 = cd(0.5, 0.5); return; }  // 1/(1 - i)
+  const auto k = static_cast<std::size_t>(x);
+  if (4 * (k + 1) + 3 >= v_.size()) { t1 = t2 = cd(); return; }
+  const double s = x - static_cast<double>(k), u = 1.0 - s;
+  const double* a = v_.data() + 4 * k;
+  t1 = cd(u * a[0] + s * a[4], u * a[1] + s * a[5]);
+  t2 = cd(u * a[2] + s * a[6], u * a[3] + s * a[7]);
+}
+
+namespace {
+// Normalised mean field (u_r, v = u_theta / sin) / (W Re) at eta = ln rho and mu = cos theta:
+// cubic Hermite in eta between rows, as NormalisedStreaming::axial.
+// Legendre recursion P_n = a_n mu P_{n-1} - b_n P_{n-2}: a_n = (2n - 1)/n, b_n = (n - 1)/n.
+constexpr int kMaxLegendre = 32;
+struct LegendreCoefficients {
+  double a[kMaxLegendre + 1]{}, b[kMaxLegendre + 1]{};
+  constexpr LegendreCoefficients() {
+    for (int n = 1; n <= kMaxLegendre; ++n) { a[n] = (2.0 * n - 1.0) / n; b[n] = (n - 1.0) / n; }
+  }
+};
+constexpr LegendreCoefficients kLegendre;
+
+void mean_axial(const MeanRows& m, double eta, double inv_rho2, double mu, double& u_r, double& v) {
+  const double x = (eta - m.eta_min) * m.inv_h;
+  if (x < 0.0 || eta >= m.eta_end) return;
+  const int k = std::min(static_cast<int>(x), m.rows - 2), w = 2 * m.modes;
+  const double s = x - k, s2 = s * s, s3 = s2 * s, h = m.h;
+  const double h00 = 2 * s3 - 3 * s2 + 1, h10 = (s3 - 2 * s2 + s) * h, h01 = -2 * s3 + 3 * s2, h11 = (s3 - s2) * h;
+  const double d00 = (6 * s2 - 6 * s) * m.inv_h, d10 = 3 * s2 - 4 * s + 1, d01 = -d00, d11 = 3 * s2 - 2 * s;
+  const double* r0 = m.data.data() + static_cast<std::size_t>(w) * k;
+  const double* r1 = r0 + w;
+  // Legendre P_n and P_n' by recursion (P_n' = n P_{n-1} + mu P_{n-1}'), taking the even n.
+  double p0 = 1.0, p1 = mu, dp1 = 1.0, sr = 0.0, st = 0.0;
+  for (int n = 2; n <= 2 * m.modes; ++n) {
+    const double p = kLegendre.a[n] * mu * p1 - kLegendre.b[n] * p0, dp = n * p1 + mu * dp1;
+    p0 = p1; p1 = p; dp1 = dp;
+    if (n % 2 != 0) continue;
+    const int e = n / 2 - 1;
+    const double g0 = r0[e], g1 = r1[e], q0 = r0[m.modes + e], q1 = r1[m.modes + e];
+    sr += (h00 * g0 + h10 * q0 + h01 * g1 + h11 * q1) * (n * (n + 1.0)) * p;
+    st += (d00 * g0 + d10 * q0 + d01 * g1 + d11 * q1) * dp;
+  }
+  u_r = sr * inv_rho2;
+  v = -st * inv_rho2;
+}
+}  // namespace
+
+// docs/model.md 5.2: w = u_s + u1 [m/s] at r = x_i - x_j [m].
+Vec3 streaming_pair_velocity(const Vec3& r, const StreamingSourceTerms& s, double inv_delta, bool first_order) {
+  const double r2 = dot(r, r);
+  if (r2 == 0.0) return {};
+  const double rr = std::sqrt(r2), inv_rr = 1.0 / rr, mu = r.x * inv_rr, rho = rr * inv_delta, eta = std::log(rho);
+  const double inv_rho = inv_rr / inv_delta, inv_rho2 = inv_rho * inv_rho;
+  double u_r = 0.0, v = 0.0;
+  if (s.mean != nullptr) {
+    mean_axial(*s.mean, eta, inv_rho2, mu, u_r, v);
+    u_r *= s.w_re_m_s;
+    v *= s.w_re_m_s;
+  }
+  if (first_order) {
+    cd t1, t2;
+    FirstOrderTable::instance().at(eta, t1, t2);
+    const double inv3 = inv_rho2 * inv_rho;
+    u_r += 2.0 * mu * (s.alpha_re + s.beta_re * t1.real() - s.beta_im * t1.imag()) * inv3;
+    v += (s.alpha_re + s.beta_re * t2.real() - s.beta_im * t2.imag()) * inv3;
+  }
+  return ((u_r + v * mu) * inv_rr) * r - Vec3{v, 0.0, 0.0};
+}
+
+}  // namespace sonodem
+
+namespace sonodem {
+
+#ifdef SONODEM_STREAMING_AVX512
+// docs/model.md 5.2, the row form of streaming_pair_velocity, eight partners at a time (see
+// streaming_avx512.hpp): explicit P_n, P_n' (n = 2, 4, 6, 8, in m = mu^2), masks for the cutoff,
+// the mean field's range and the row's end.
+std::uint64_t streaming_row(const StreamingRowData& d, double xi, double yi, double zi, std::int64_t kb, std::int64_t ke,
+                            double* w) {
+  static_assert(kRowModes == 4, "the explicit Legendre polynomials below are for n = 2, 4, 6, 8");
+  using namespace avx512;
+  const auto c = [](double v) { return _mm512_set1_pd(v); };
+  const FirstOrderTable& first = d.first != nullptr ? *d.first : FirstOrderTable::instance();
+  const double* ft = first.values();
+  const __m512d one = c(1.0), zero = _mm512_setzero_pd();
+  const __m512d rc2 = c(d.rc2 > 0.0 ? d.rc2 : 1e300), inv_delta = c(d.inv_delta), delta = c(1.0 / d.inv_delta);
+  const __m512d eta_min = c(d.eta_min), inv_h = c(d.inv_h), h = c(d.h), top = c(static_cast<double>(d.rows - 1));
+  const __m512d f_low = c(FirstOrderTable::kEtaLow), f_inv = c(1.0 / FirstOrderTable::kStep);
+  const __m512d f_top = c(static_cast<double>(first.nodes() - 1) - 1e-9);
+  const __m512i lane = _mm512_set_epi64(7, 6, 5, 4, 3, 2, 1, 0), end = _mm512_set1_epi64(ke);
+  __m512d wx = zero, wy = zero, wz = zero;
+  std::uint64_t count = 0;
+  alignas(64) std::int64_t at[8];
+  for (std::int64_t q = kb; q < ke; q += 8) {
+    // The eight sources' records (StreamingRowData::record), one field per vector.
+    __m512d src[8];
+    for (int l = 0; l < 8; ++l) src[l] = _mm512_load_pd(d.records + 8 * static_cast<std::size_t>(d.partner[q + l]));
+    transpose8(src);
+    const __m512d dx = _mm512_sub_pd(_mm512_sub_pd(c(xi), src[0]), _mm512_loadu_pd(d.sx + q));
+    const __m512d dy = _mm512_sub_pd(_mm512_sub_pd(c(yi), src[1]), _mm512_loadu_pd(d.sy + q));
+    const __m512d dz = _mm512_sub_pd(_mm512_sub_pd(c(zi), src[2]), _mm512_loadu_pd(d.sz + q));
+    __m512d r2 = _mm512_fmadd_pd(dx, dx, _mm512_fmadd_pd(dy, dy, _mm512_mul_pd(dz, dz)));
+    const __mmask8 inside = _mm512_cmp_epi64_mask(_mm512_add_epi64(_mm512_set1_epi64(q), lane), end, _MM_CMPINT_LT) &
+                            _mm512_cmp_pd_mask(r2, rc2, _CMP_LE_OQ) & _mm512_cmp_pd_mask(r2, zero, _CMP_GT_OQ);
+    if (inside == 0) continue;
+    r2 = _mm512_mask_blend_pd(inside, one, r2);
+    const __m512d rr = _mm512_sqrt_pd(r2), inv_rr = _mm512_div_pd(one, rr), mu = _mm512_mul_pd(dx, inv_rr);
+    const __m512d inv_rho = _mm512_mul_pd(inv_rr, delta), inv_rho2 = _mm512_mul_pd(inv_rho, inv_rho);
+    const __m512d eta = log_positive(_mm512_mul_pd(rr, inv_delta));
+    // Mean part: cubic Hermite between rows k and k + 1 of the source's class (16 consecutive values).
+    const __m512d x = _mm512_mul_pd(_mm512_sub_pd(eta, eta_min), inv_h);
+    const __mmask8 in_mean = inside & _mm512_cmp_pd_mask(x, zero, _CMP_GE_OQ) & _mm512_cmp_pd_mask(x, top, _CMP_LT_OQ);
+    const __m512d xc = _mm512_maskz_mov_pd(in_mean, x);
+    const __m512i k = _mm512_cvttpd_epi64(xc);
+    _mm512_store_si512(at, _mm512_add_epi64(_mm512_cvttpd_epi64(src[3]), _mm512_slli_epi64(k, 3)));
+    __m512d r0[8], r1[8];
+    for (int l = 0; l < 8; ++l) { r0[l] = _mm512_loadu_pd(d.pool + at[l]); r1[l] = _mm512_loadu_pd(d.pool + at[l] + 8); }
+    transpose8(r0);
+    transpose8(r1);
+    const __m512d s = _mm512_sub_pd(xc, _mm512_cvtepi64_pd(k)), s2 = _mm512_mul_pd(s, s), s3 = _mm512_mul_pd(s2, s);
+    const __m512d h00 = _mm512_fmadd_pd(c(2.0), s3, _mm512_fmadd_pd(c(-3.0), s2, one));
+    const __m512d h10 = _mm512_mul_pd(_mm512_fmadd_pd(c(-2.0), s2, _mm512_add_pd(s3, s)), h);
+    const __m512d h01 = _mm512_fmadd_pd(c(-2.0), s3, _mm512_mul_pd(c(3.0), s2));
+    const __m512d h11 = _mm512_mul_pd(_mm512_sub_pd(s3, s2), h);
+    const __m512d d00 = _mm512_mul_pd(_mm512_fmsub_pd(c(6.0), s2, _mm512_mul_pd(c(6.0), s)), inv_h);
+    const __m512d d10 = _mm512_fmadd_pd(c(3.0), s2, _mm512_fmadd_pd(c(-4.0), s, one));
+    const __m512d d11 = _mm512_fmsub_pd(c(3.0), s2, _mm512_add_pd(s, s));
+    __m512d g[kRowModes], gd[kRowModes];
+    for (int e = 0; e < kRowModes; ++e) {
+      const __m512d g0 = r0[e], q0 = r0[kRowModes + e], g1 = r1[e], q1 = r1[kRowModes + e];
+      g[e] = _mm512_fmadd_pd(h00, g0, _mm512_fmadd_pd(h10, q0, _mm512_fmadd_pd(h01, g1, _mm512_mul_pd(h11, q1))));
+      gd[e] = _mm512_fmadd_pd(d00, _mm512_sub_pd(g0, g1), _mm512_fmadd_pd(d10, q0, _mm512_mul_pd(d11, q1)));
+    }
+    const __m512d m = _mm512_mul_pd(mu, mu);
+    const auto poly = [&](std::initializer_list<double> coeffs) {  // Horner in m, highest first
+      __m512d p = zero;
+      for (double a : coeffs) p = _mm512_fmadd_pd(p, m, c(a));
+      return p;
+    };
+    const __m512d p2 = poly({1.5, -0.5}), p4 = poly({35.0 / 8, -30.0 / 8, 3.0 / 8});
+    const __m512d p6 = poly({231.0 / 16, -315.0 / 16, 105.0 / 16, -5.0 / 16});
+    const __m512d p8 = poly({6435.0 / 128, -12012.0 / 128, 6930.0 / 128, -1260.0 / 128, 35.0 / 128});
+    const __m512d dp2 = _mm512_mul_pd(c(3.0), mu), dp4 = _mm512_mul_pd(mu, poly({17.5, -7.5}));
+    const __m512d dp6 = _mm512_mul_pd(mu, poly({693.0 / 8, -630.0 / 8, 105.0 / 8}));
+    const __m512d dp8 = _mm512_mul_pd(mu, poly({6435.0 / 16, -9009.0 / 16, 3465.0 / 16, -315.0 / 16}));
+    const __m512d sr = _mm512_fmadd_pd(_mm512_mul_pd(c(6.0), g[0]), p2,
+                       _mm512_fmadd_pd(_mm512_mul_pd(c(20.0), g[1]), p4,
+                       _mm512_fmadd_pd(_mm512_mul_pd(c(42.0), g[2]), p6, _mm512_mul_pd(_mm512_mul_pd(c(72.0), g[3]), p8))));
+    const __m512d st = _mm512_fmadd_pd(gd[0], dp2, _mm512_fmadd_pd(gd[1], dp4, _mm512_fmadd_pd(gd[2], dp6, _mm512_mul_pd(gd[3], dp8))));
+    const __m512d scale = _mm512_maskz_mul_pd(in_mean, src[4], inv_rho2);
+    __m512d u_r = _mm512_mul_pd(scale, sr), v = _mm512_mul_pd(_mm512_sub_pd(zero, scale), st);
+    if (d.first != nullptr) {  // first-order part: T1, T2 linear in eta between nodes kf and kf + 1
+      const __m512d xf = _mm512_min_pd(_mm512_max_pd(_mm512_mul_pd(_mm512_sub_pd(eta, f_low), f_inv), zero), f_top);
+      const __m512i kf = _mm512_cvttpd_epi64(xf);
+      _mm512_store_si512(at, _mm512_slli_epi64(kf, 2));
+      __m512d t[8];
+      for (int l = 0; l < 8; ++l) t[l] = _mm512_loadu_pd(ft + at[l]);
+      transpose8(t);
+      const __m512d sf = _mm512_sub_pd(xf, _mm512_cvtepi64_pd(kf)), uf = _mm512_sub_pd(one, sf);
+      for (int e = 0; e < 4; ++e) t[e] = _mm512_fmadd_pd(uf, t[e], _mm512_mul_pd(sf, t[4 + e]));
+      const __m512d a = src[5], b_r = src[6], b_i = src[7];
+      const __m512d inv3 = _mm512_mul_pd(inv_rho2, inv_rho);
+      const __m512d c1 = _mm512_fnmadd_pd(b_i, t[1], _mm512_fmadd_pd(b_r, t[0], a));
+      const __m512d c2 = _mm512_fnmadd_pd(b_i, t[3], _mm512_fmadd_pd(b_r, t[2], a));
+      u_r = _mm512_fmadd_pd(_mm512_mul_pd(_mm512_add_pd(mu, mu), c1), inv3, u_r);
+      v = _mm512_fmadd_pd(c2, inv3, v);
+    }
+    const __m512d radial = _mm512_mul_pd(_mm512_fmadd_pd(v, mu, u_r), inv_rr);
+    wx = _mm512_mask_add_pd(wx, inside, wx, _mm512_fmsub_pd(radial, dx, v));
+    wy = _mm512_mask_add_pd(wy, inside, wy, _mm512_mul_pd(radial, dy));
+    wz = _mm512_mask_add_pd(wz, inside, wz, _mm512_mul_pd(radial, dz));
+    count += static_cast<std::uint64_t>(__builtin_popcount(inside));
+  }
+  w[0] = _mm512_reduce_add_pd(wx); w[1] = _mm512_reduce_add_pd(wy); w[2] = _mm512_reduce_add_pd(wz);
+  return count;
+}
+#else
+// docs/model.md 5.2, the row form of streaming_pair_velocity: explicit P_n, P_n' (n = 2, 4, 6, 8,
+// in m = mu^2) instead of the recursion, masks instead of branches.
+std::uint64_t streaming_row(const StreamingRowData& d, double xi, double yi, double zi, std::int64_t kb, std::int64_t ke,
+                            double* w) {
+  static_assert(kRowModes == 4, "the explicit Legendre polynomials below are for n = 2, 4, 6, 8");
+  const std::uint32_t* __restrict partner = d.partner;
+  const double *__restrict sx = d.sx, *__restrict sy = d.sy, *__restrict sz = d.sz;
+  const double* __restrict rec = d.records;
+  const double* __restrict pool = d.pool;
+  const FirstOrderTable& first = d.first != nullptr ? *d.first : FirstOrderTable::instance();
+  const double* __restrict ft = first.values();
+  const double fo = d.first != nullptr ? 1.0 : 0.0;  // 0: u_s alone
+  const double f_low = FirstOrderTable::kEtaLow, f_inv = 1.0 / FirstOrderTable::kStep;
+  const double f_top = static_cast<double>(first.nodes() - 1) - 1e-9;
+  const double rc2 = d.rc2 > 0.0 ? d.rc2 : 1e300, inv_delta = d.inv_delta, eta_min = d.eta_min, inv_h = d.inv_h, h = d.h;
+  const double top = static_cast<double>(d.rows - 1);
+  double wx = 0.0, wy = 0.0, wz = 0.0;
+  std::uint64_t count = 0;
+  const std::int64_t lanes = NeighbourList::kPadding;
+  const std::int64_t kv = kb + (ke - kb + lanes - 1) / lanes * lanes;
+#pragma omp simd reduction(+ : wx, wy, wz, count) simdlen(8)
+  for (std::int64_t q = kb; q < kv; ++q) {
+    const std::uint32_t j = partner[q];
+    const double* src = rec + 8 * static_cast<std::size_t>(j);
+    const double dx = xi - src[0] - sx[q], dy = yi - src[1] - sy[q], dz = zi - src[2] - sz[q];
+    const double r2_raw = dx * dx + dy * dy + dz * dz;
+    const bool inside = (q < ke) & (r2_raw <= rc2) & (r2_raw > 0.0);
+    const double r2 = inside ? r2_raw : 1.0;
+    const double rr = std::sqrt(r2), inv_rr = 1.0 / rr, mu = dx * inv_rr;
+    const double inv_rho = inv_rr / inv_delta, inv_rho2 = inv_rho * inv_rho, eta = std::log(rr * inv_delta);
+    // Mean part: cubic Hermite between rows k and k + 1 of the source's class.
+    const double x = (eta - eta_min) * inv_h;
+    const bool in_mean = (x >= 0.0) & (x < top);
+    const double xc = in_mean ? x : 0.0;
+    const std::int64_t k = static_cast<std::int64_t>(xc);
+    const double s = xc - static_cast<double>(k), s2 = s * s, s3 = s2 * s;
+    const double h00 = 2 * s3 - 3 * s2 + 1, h10 = (s3 - 2 * s2 + s) * h, h01 = -2 * s3 + 3 * s2, h11 = (s3 - s2) * h;
+    const double d00 = (6 * s2 - 6 * s) * inv_h, d10 = 3 * s2 - 4 * s + 1, d11 = 3 * s2 - 2 * s;
+    const double* r0 = pool + static_cast<std::int64_t>(src[3]) + 2 * kRowModes * k;
+    const double* r1 = r0 + 2 * kRowModes;
+    // G_n and dG_n/deta of the four modes (written out: an inner loop would stop vectorisation).
+#define SONODEM_HERMITE(e)                                                                       \
+  const double g##e = h00 * r0[e] + h10 * r0[kRowModes + e] + h01 * r1[e] + h11 * r1[kRowModes + e]; \
+  const double gd##e = d00 * (r0[e] - r1[e]) + d10 * r0[kRowModes + e] + d11 * r1[kRowModes + e];
+    SONODEM_HERMITE(0) SONODEM_HERMITE(1) SONODEM_HERMITE(2) SONODEM_HERMITE(3)
+#undef SONODEM_HERMITE
+    const double m = mu * mu;
+    const double p2 = 1.5 * m - 0.5, p4 = ((35.0 * m - 30.0) * m + 3.0) * 0.125;
+    const double p6 = (((231.0 * m - 315.0) * m + 105.0) * m - 5.0) * 0.0625;
+    const double p8 = ((((6435.0 * m - 12012.0) * m + 6930.0) * m - 1260.0) * m + 35.0) * 0.0078125;
+    const double dp2 = 3.0 * mu, dp4 = mu * (35.0 * m - 15.0) * 0.5;
+    const double dp6 = mu * ((693.0 * m - 630.0) * m + 105.0) * 0.125;
+    const double dp8 = mu * (((6435.0 * m - 9009.0) * m + 3465.0) * m - 315.0) * 0.0625;
+    const double sr = 6.0 * g0 * p2 + 20.0 * g1 * p4 + 42.0 * g2 * p6 + 72.0 * g3 * p8;
+    const double st = gd0 * dp2 + gd1 * dp4 + gd2 * dp6 + gd3 * dp8;
+    const double scale = in_mean ? src[4] * inv_rho2 : 0.0;
+    double u_r = scale * sr, v = -scale * st;
+    // First-order part: T1, T2 linear in eta (clamped: the rho -> 0 limit below, ~0 above).
+    const double xf0 = (eta - f_low) * f_inv;
+    const double xf = std::min(std::max(xf0, 0.0), f_top);
+    const std::int64_t kf = static_cast<std::int64_t>(xf);
+    const double sf = xf - static_cast<double>(kf), uf = 1.0 - sf;
+    const double* t = ft + 4 * kf;
+    const double t1r = uf * t[0] + sf * t[4], t1i = uf * t[1] + sf * t[5];
+    const double t2r = uf * t[2] + sf * t[6], t2i = uf * t[3] + sf * t[7];
+    const double inv3 = fo * inv_rho2 * inv_rho, a = src[5], b_r = src[6], b_i = src[7];
+    u_r += 2.0 * mu * (a + b_r * t1r - b_i * t1i) * inv3;
+    v += (a + b_r * t2r - b_i * t2i) * inv3;
+    const double in = static_cast<double>(inside);  // (a select here stops if-conversion in GCC 12)
+    const double radial = in * (u_r + v * mu) * inv_rr;
+    wx += radial * dx - in * v;
+    wy += radial * dy;
+    wz += radial * dz;
+    count += inside ? 1u : 0u;
+  }
+  w[0] = wx; w[1] = wy; w[2] = wz;
+  return count;
+}
+
+#endif
+
+}  // namespace sonodem
