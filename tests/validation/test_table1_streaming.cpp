@@ -1,7 +1,7 @@
 // Table 1 with the streaming wake (docs/model.md 5.2, docs/streaming.md): the aligned pairs meet
-// in tens of milliseconds (model.md: 13-52 ms); the pairs far off the axis orbit in the eddy and
-// never meet. The rows at 8-18 degrees meet here (model.md expects only 2-5 degrees): reported in
-// docs/streaming.md, not asserted either way.
+// in tens of milliseconds (model.md: 13-52 ms); the pairs off the axis (the table's smallest angle
+// is 8 degrees; model.md: only pairs within 2-5 degrees of the axis reach contact) are carried
+// round the eddy and do not meet.
 #include <gtest/gtest.h>
 
 #include "cases/pair_sweep.hpp"
@@ -9,7 +9,7 @@
 
 using namespace sonodem;
 
-TEST(Table1Streaming, AlignedPairsMeetAndFarOffAxisPairsDoNot) {
+TEST(Table1Streaming, AlignedPairsMeetAndOffAxisPairsDoNot) {
   const std::string case_file = SONODEM_SOURCE_DIR "/examples/gonzalez2003/pairs_streaming.toml";
   const std::string table_file = SONODEM_SOURCE_DIR "/examples/gonzalez2003/table1.csv";
   const CsvTable table = read_csv(table_file);
@@ -23,7 +23,7 @@ TEST(Table1Streaming, AlignedPairsMeetAndFarOffAxisPairsDoNot) {
       ASSERT_TRUE(results[k].agglomerated) << "row " << k + 1;
       EXPECT_GT(results[k].t_agg_s, 0.010) << "row " << k + 1;
       EXPECT_LT(results[k].t_agg_s, 0.060) << "row " << k + 1;
-    } else if (theta >= 20.0) {
+    } else {
       EXPECT_FALSE(results[k].agglomerated) << "row " << k + 1 << " (theta0 = " << theta << " deg)";
     }
   }

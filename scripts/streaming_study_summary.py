@@ -1,0 +1,63 @@
+#!/usr/bin/env python3
+"""Summary of scripts/streaming_volume_study.sh: N/N0 at chosen times per cutoff a and seed,
+the seed mean and spread per a, and a plot of N/N0(t) (mean and range over the seeds per a).
+Usage: streaming_study_summary.py OUT_DIR"""
+import csv
+import pathlib
+import re
+import statistics
+import sys
+
+out = pathlib.Path(sys.argv[1])
+runs = {}
+for d in sorted(out.glob("a*_seed*")):
+    m = re.fullmatch(r"a(\d+)_seed(\d+)", d.name)
+    ts = d / "timeseries.csv"
+    if not m or not ts.exists():
+        continue
+    rows = list(csv.DictReader(open(ts)))
+    runs[(int(m.group(1)), int(m.group(2)))] = [(float(r["t"]), float(r["n_over_n0"])) for r in rows]
+
+def at(series, t):
+    best = min(series, key=lambda p: abs(p[0] - t))
+    return best[1] if abs(best[0] - t) < 1e-6 else None
+
+times = [0.1, 0.5, 1.0, 2.0, 4.0, 6.0, 8.0, 10.0]
+with open(out / "summary.csv", "w", newline="") as f:
+    w = csv.writer(f)
+    w.writerow(["a", "t_s", "seeds", "mean", "sd", "min", "max", "per_seed"])
+    for a in sorted({k[0] for k in runs}):
+        for t in times:
+            vals = [(s, at(runs[(a, s)], t)) for (aa, s) in sorted(runs) if aa == a]
+            vals = [(s, v) for s, v in vals if v is not None]
+            if not vals:
+                continue
+            v = [x for _, x in vals]
+            w.writerow([a, t, len(v), f"{statistics.mean(v):.4f}", f"{statistics.pstdev(v):.4f}", f"{min(v):.4f}",
+                        f"{max(v):.4f}", " ".join(f"{s}:{x:.4f}" for s, x in vals)])
+print(open(out / "summary.csv").read())
+
+try:
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+except ImportError:
+    sys.exit(0)
+fig, ax = plt.subplots(figsize=(7, 4.5))
+for a in sorted({k[0] for k in runs}):
+    series = [runs[k] for k in sorted(runs) if k[0] == a]
+    n = min(len(s) for s in series)
+    t = [series[0][i][0] for i in range(n)]
+    vals = [[s[i][1] for s in series] for i in range(n)]
+    mean = [statistics.mean(v) for v in vals]
+    line, = ax.plot(t, mean, label=f"a = {a} ({len(series)} seeds)")
+    ax.fill_between(t, [min(v) for v in vals], [max(v) for v in vals], color=line.get_color(), alpha=0.2)
+ax.plot([6.0], [0.5], "k*", markersize=10, label="paper, 145 dB: about 0.5 after 6 s")
+ax.set_xlabel("t [s]")
+ax.set_ylabel("N / N0")
+ax.set_ylim(0, 1.05)
+ax.set_title("145 dB, 333 particles, streaming wake: mean and range over seeds")
+ax.legend()
+fig.tight_layout()
+fig.savefig(out / "n_over_n0.png", dpi=120)
+print("plot:", out / "n_over_n0.png")
