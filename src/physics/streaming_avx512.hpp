@@ -12,6 +12,23 @@
 
 namespace sonodem::avx512 {
 
+// 1/sqrt(x) for positive normal x: the 14-bit estimate and three Newton steps (relative error
+// near 1e-16; a division and a square root cost several times more on 512-bit vectors).
+inline __m512d rsqrt(__m512d x) {
+  const __m512d half_x = _mm512_mul_pd(x, _mm512_set1_pd(0.5)), three_halves = _mm512_set1_pd(1.5);
+  __m512d y = _mm512_rsqrt14_pd(x);
+  for (int k = 0; k < 3; ++k) y = _mm512_mul_pd(y, _mm512_fnmadd_pd(half_x, _mm512_mul_pd(y, y), three_halves));
+  return y;
+}
+
+// 1/x for positive normal x: the 14-bit estimate and three Newton steps.
+inline __m512d reciprocal(__m512d x) {
+  const __m512d two = _mm512_set1_pd(2.0);
+  __m512d y = _mm512_rcp14_pd(x);
+  for (int k = 0; k < 3; ++k) y = _mm512_mul_pd(y, _mm512_fnmadd_pd(x, y, two));
+  return y;
+}
+
 // ln(x) for positive normal x: x = m 2^e with m in [sqrt(1/2), sqrt(2)), ln m = 2 atanh(s),
 // s = (m - 1)/(m + 1), |s| <= 0.172, the odd series to s^21 (relative error below 1e-16).
 inline __m512d log_positive(__m512d x) {
@@ -21,7 +38,7 @@ inline __m512d log_positive(__m512d x) {
   m = _mm512_mask_mul_pd(m, big, m, _mm512_set1_pd(0.5));
   e = _mm512_mask_add_pd(e, big, e, _mm512_set1_pd(1.0));
   const __m512d one = _mm512_set1_pd(1.0);
-  const __m512d s = _mm512_div_pd(_mm512_sub_pd(m, one), _mm512_add_pd(m, one)), s2 = _mm512_mul_pd(s, s);
+  const __m512d s = _mm512_mul_pd(_mm512_sub_pd(m, one), reciprocal(_mm512_add_pd(m, one))), s2 = _mm512_mul_pd(s, s);
   __m512d p = _mm512_set1_pd(1.0 / 21.0);
   for (int k = 19; k >= 1; k -= 2) p = _mm512_fmadd_pd(p, s2, _mm512_set1_pd(1.0 / k));
   const __m512d ln_m = _mm512_mul_pd(_mm512_add_pd(s, s), p);

@@ -165,7 +165,7 @@ std::uint64_t streaming_row(const StreamingRowData& d, double xi, double yi, dou
                             _mm512_cmp_pd_mask(r2, rc2, _CMP_LE_OQ) & _mm512_cmp_pd_mask(r2, zero, _CMP_GT_OQ);
     if (inside == 0) continue;
     r2 = _mm512_mask_blend_pd(inside, one, r2);
-    const __m512d rr = _mm512_sqrt_pd(r2), inv_rr = _mm512_div_pd(one, rr), mu = _mm512_mul_pd(dx, inv_rr);
+    const __m512d inv_rr = rsqrt(r2), rr = _mm512_mul_pd(r2, inv_rr), mu = _mm512_mul_pd(dx, inv_rr);
     const __m512d inv_rho = _mm512_mul_pd(inv_rr, delta), inv_rho2 = _mm512_mul_pd(inv_rho, inv_rho);
     const __m512d eta = log_positive(_mm512_mul_pd(rr, inv_delta));
     // Mean part: cubic Hermite between rows k and k + 1 of the source's class (16 consecutive values).
