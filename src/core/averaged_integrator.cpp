@@ -34,8 +34,9 @@ void AveragedIntegrator::look_up_states(const Particles& p) {
 }
 
 // Every effect at Q phase points of the middle period of the step, at the oscillating positions
-// and slips (docs/averaged.md 2).
-void AveragedIntegrator::evaluate_phases(Simulation& sim, int periods) {
+// and slips (docs/averaged.md 2): on the straight drift with the deviation of the step start
+// (predictor) or on the path the last pass integrated (corrector).
+void AveragedIntegrator::evaluate_phases(Simulation& sim, int periods, bool on_predicted_path) {
   PhaseTimer timer(sim.mutable_phase_times(), PhaseTimes::forces);
   const Particles& p = sim.particles();
   const PhysicsSet& ps = sim.physics();
@@ -55,11 +56,17 @@ void AveragedIntegrator::evaluate_phases(Simulation& sim, int periods) {
       double vx, vz, xx, xz;
       s.velocity(tq, vx, vz);
       s.displacement(tq, xx, xz);
-      // On the straight drift of the middle period of the step.
-      phase_.x[i] = p.x[i] + xx + (s.mean_x() + dvx_[i]) * drift_t;
-      phase_.y[i] = p.y[i] + dvy_[i] * drift_t;
-      phase_.z[i] = p.z[i] + xz + (s.mean_z() + dvz_[i]) * drift_t;
-      phase_.vx[i] = vx + dvx_[i]; phase_.vy[i] = dvy_[i]; phase_.vz[i] = vz + dvz_[i];
+      double ox = dvx_[i] * drift_t, oy = dvy_[i] * drift_t, oz = dvz_[i] * drift_t;  // deviation's displacement
+      double dvx = dvx_[i], dvy = dvy_[i], dvz = dvz_[i];
+      if (on_predicted_path) {
+        const double* e = &predicted_[(i * nq + q) * 6];
+        ox = e[0]; oy = e[1]; oz = e[2];
+        dvx = e[3]; dvy = e[4]; dvz = e[5];
+      }
+      phase_.x[i] = p.x[i] + xx + s.mean_x() * drift_t + ox;
+      phase_.y[i] = p.y[i] + oy;
+      phase_.z[i] = p.z[i] + xz + s.mean_z() * drift_t + oz;
+      phase_.vx[i] = vx + dvx; phase_.vy[i] = dvy; phase_.vz[i] = vz + dvz;
       slip_x_[i] = (1.0 - qf) * u - phase_.vx[i];
       slip_y_[i] = -phase_.vy[i];
       slip_z_[i] = -phase_.vz[i];
@@ -84,19 +91,28 @@ void AveragedIntegrator::evaluate_phases(Simulation& sim, int periods) {
 }
 
 // The deviation over the step, exactly over each sub-step with frozen rates (docs/averaged.md 3).
-void AveragedIntegrator::integrate(Simulation& sim, int periods) {
+void AveragedIntegrator::integrate(Simulation& sim, int periods, bool commit) {
   PhaseTimer timer(sim.mutable_phase_times(), PhaseTimes::integrate);
   Particles& p = sim.mutable_particles();
   const Drag& drag = sim.physics().drag;
   const std::size_t n = p.size(), nq = static_cast<std::size_t>(params_.phase_points);
   const double period = sim.dt(), h = period / static_cast<double>(nq);
-  path_.assign(n * nq * 3, 0.0);
-  path_max_.assign(n, 0.0);
+  if (commit) {
+    path_.assign(n * nq * 3, 0.0);
+    path_max_.assign(n, 0.0);
+  } else {
+    predicted_.assign(n * nq * 6, 0.0);
+  }
+  // The middle period of the step (the mean of the two middle ones for an even count), where the
+  // corrector evaluates the effects.
+  const int mid_lo = (periods - 1) / 2, mid_hi = periods / 2;
+  const double mid_weight = mid_lo == mid_hi ? 1.0 : 0.5;
   auto one = [&](std::size_t i) {
     const PeriodicState& s = *state_of_[i];
     const double radius = p.radius[i], inv_mass = 1.0 / p.mass(i);
     double dvx = dvx_[i], dvy = dvy_[i], dvz = dvz_[i], ox = 0.0, oy = 0.0, oz = 0.0;
-    for (int m = 0; m < periods; ++m) {
+    const int last = commit ? periods : mid_hi + 1;  // a prediction needs only the middle period
+    for (int m = 0; m < last; ++m) {
       const double px0 = ox, py0 = oy, pz0 = oz;  // displacement at the period start
       for (std::size_t q = 0; q < nq; ++q) {
         const double* r = &per_phase_[(i * nq + q) * kPerPhase];
@@ -106,16 +122,27 @@ void AveragedIntegrator::integrate(Simulation& sim, int periods) {
         // dv relaxes at rate beta toward w + (1 - C0/C) g0 + F/C (docs/averaged.md 3).
         const double vix = r[0] + ratio * r[8] + r[3] / c, viy = r[1] + r[4] / c, viz = r[2] + ratio * r[9] + r[5] / c;
         const double one_minus_e = -std::expm1(-b * h), lag = one_minus_e / b;
+        if (!commit && (m == mid_lo || m == mid_hi)) {
+          // The path at the phase point, the sub-step's midpoint, exactly as below over h / 2.
+          const double half = -std::expm1(-0.5 * b * h), half_lag = half / b;
+          double* e = &predicted_[(i * nq + q) * 6];
+          e[0] += mid_weight * (ox + vix * 0.5 * h + (dvx - vix) * half_lag);
+          e[1] += mid_weight * (oy + viy * 0.5 * h + (dvy - viy) * half_lag);
+          e[2] += mid_weight * (oz + viz * 0.5 * h + (dvz - viz) * half_lag);
+          e[3] += mid_weight * (vix + (dvx - vix) * (1.0 - half));
+          e[4] += mid_weight * (viy + (dvy - viy) * (1.0 - half));
+          e[5] += mid_weight * (viz + (dvz - viz) * (1.0 - half));
+        }
         ox += vix * h + (dvx - vix) * lag; oy += viy * h + (dvy - viy) * lag; oz += viz * h + (dvz - viz) * lag;
         dvx = vix + (dvx - vix) * (1.0 - one_minus_e);
         dvy = viy + (dvy - viy) * (1.0 - one_minus_e);
         dvz = viz + (dvz - viz) * (1.0 - one_minus_e);
-        if (m == periods - 1) {
+        if (commit && m == periods - 1) {
           double* c = &path_[(i * nq + q) * 3];
           c[0] = ox - px0; c[1] = oy - py0; c[2] = oz - pz0;
         }
       }
-      if (m == periods - 1) {
+      if (commit && m == periods - 1) {
         const double cx = ox - px0, cy = oy - py0, cz = oz - pz0;  // the chord of the period
         for (std::size_t q = 0; q < nq; ++q) {
           const double f = (q + 1.0) / static_cast<double>(nq);
@@ -125,6 +152,7 @@ void AveragedIntegrator::integrate(Simulation& sim, int periods) {
         }
       }
     }
+    if (!commit) return;
     double vx0, vz0;
     s.velocity(0.0, vx0, vz0);
     const double span = periods * period;  // [s]
@@ -151,8 +179,12 @@ std::int64_t AveragedIntegrator::advance(Simulation& sim, std::int64_t max_ticks
   sim.update_neighbours();  // may reorder the particles
   look_up_states(sim.particles());
   sim.capture_step_start();
-  evaluate_phases(sim, periods);
-  integrate(sim, periods);
+  evaluate_phases(sim, periods, false);
+  for (int k = 0; k < params_.corrections; ++k) {
+    integrate(sim, periods, false);  // predict the path
+    evaluate_phases(sim, periods, true);
+  }
+  integrate(sim, periods, true);
   periods_ = periods;
   ++steps_;
   return periods;
@@ -189,7 +221,7 @@ std::vector<ContactPair> AveragedIntegrator::contacts(const Simulation& sim, dou
     const Vec3 d1 = d0 + move;
     const PeriodicState &si = *state_of_[i], &sj = *state_of_[j];
     const double contact = p.radius[i] + p.radius[j];
-    const double swing = si.excursion + sj.excursion + path_max_[i] + path_max_[j];
+    const double swing = relative_swing(si, sj) + path_max_[i] + path_max_[j];
     // Next step: the relative drift may close at most gap_fraction of the surface gap.
     const double drift = norm(move) / periods_;  // per period [m]
     const double gap = norm(d1) - contact - swing;

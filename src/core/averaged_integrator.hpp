@@ -9,7 +9,8 @@
 // with s0 the lone slip, w the wake and F the pair forces (every Effect less the body forces,
 // which the lone state holds). The effects are evaluated at Q phase points of the period, at the
 // oscillating positions and slips of the middle period of the step, and dv is integrated exactly
-// over each of the Q sub-steps with the rates frozen there: the period average of the drag
+// over each of the Q sub-steps with the rates frozen there; a predictor-corrector iteration
+// (`corrections` passes) re-evaluates the effects on the path and deviation the last pass gave: the period average of the drag
 // response, the correlation of the Oseen drag coefficient with the oscillating wake and the drift
 // inertia all follow from that integration. Contacts: the closest approach of the relative path
 // (mean drift plus relative oscillation) sampled along the step.
@@ -23,7 +24,8 @@
 namespace sonodem {
 
 struct AveragedParams {
-  int phase_points = 16;         // Q: effect evaluations per step
+  int phase_points = 16;         // Q: effect evaluations per pass
+  int corrections = 3;           // corrector passes: effects re-evaluated on the predicted path
   int max_periods = 64;          // periods per step at most
   double gap_fraction = 0.05;    // relative drift per step <= this fraction of the smallest surface gap
   double max_step_drift_m = 0.0; // any particle's drift per step at most [m] (Verlet skin); 0 = none
@@ -46,8 +48,8 @@ class AveragedIntegrator final : public Integrator {
 
  private:
   void look_up_states(const Particles& p);
-  void evaluate_phases(Simulation& sim, int periods);
-  void integrate(Simulation& sim, int periods);
+  void evaluate_phases(Simulation& sim, int periods, bool on_predicted_path);
+  void integrate(Simulation& sim, int periods, bool commit);
 
   AveragedParams params_;
   PeriodicStates states_;
@@ -59,6 +61,9 @@ class AveragedIntegrator final : public Integrator {
   std::vector<const PeriodicState*> state_of_;
   std::vector<double> dvx_, dvy_, dvz_;  // deviation at the start of the step [m/s]
   std::vector<double> per_phase_;        // kPerPhase values per (particle, phase point)
+  // The last pass's path at the middle period's phase points, per (particle, phase point):
+  // displacement since the step start less the lone mean drift [m] (3), deviation dv [m/s] (3).
+  std::vector<double> predicted_;
   // This step's deviation path within its last period, per (particle, sub-step end): position
   // less the straight chord of the period [m] (3 values); the contact search adds it.
   std::vector<double> path_, path_max_;  // path_max_: largest |offset| per particle [m]

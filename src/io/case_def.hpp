@@ -65,6 +65,7 @@ struct IntegratorDef {
   std::string scheme = "exponential";  // "exponential" | "verlet" | "averaged"
   std::int64_t steps_per_period = 250;  // resolved schemes
   std::int64_t phase_points = 16;       // averaged: effect evaluations per step Q
+  std::int64_t corrections = 3;         // averaged: corrector passes on the predicted path
   std::int64_t max_periods = 64;        // averaged: periods per step at most
   double gap_fraction = 0.05;           // averaged: relative drift per step / smallest surface gap
 };

@@ -47,6 +47,25 @@ void PeriodicState::displacement(double t, double& xi_x, double& xi_z) const {
   xi_z = series_integral(cz, x, omega);
 }
 
+double relative_swing(const PeriodicState& a, const PeriodicState& b) {
+  // xi(t) = X(t) - X(0) with X = sum_h (da_h sin(h x) - db_h cos(h x)) / (h omega): |X(t)| is at
+  // most the sum of the harmonic amplitudes, per component.
+  double bound[2] = {0.0, 0.0}, start[2] = {0.0, 0.0};
+  const std::vector<double>* ca[2] = {&a.cx, &a.cz};
+  const std::vector<double>* cb[2] = {&b.cx, &b.cz};
+  for (int c = 0; c < 2; ++c) {
+    const std::size_t terms = std::min(ca[c]->size(), cb[c]->size());
+    int h = 1;
+    for (std::size_t k = 1; k + 1 < terms; k += 2, ++h) {
+      double da = (*ca[c])[k] - (*cb[c])[k], db = (*ca[c])[k + 1] - (*cb[c])[k + 1];
+      if (c == 0 && h == 1) { da += a.lab_shift_a1 - b.lab_shift_a1; db += a.lab_shift_b1 - b.lab_shift_b1; }
+      bound[c] += std::hypot(da, db) / (h * a.omega);
+      start[c] += db / (h * a.omega);
+    }
+  }
+  return std::hypot(bound[0] + std::abs(start[0]), bound[1] + std::abs(start[1]));
+}
+
 PeriodicStates::PeriodicStates(const PhysicsSet& ps, int harmonics)
     : gas_(ps.gas), field_(ps.field), drag_(ps.drag), entrainment_(ps.entrainment), body_(ps.body),
       harmonics_(harmonics) {}

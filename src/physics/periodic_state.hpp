@@ -37,6 +37,10 @@ struct PeriodicState {
   double mean_z() const { return cz[0]; }
 };
 
+// Bound on |xi_a(t) - xi_b(t)| over the period [m]: the relative oscillation of two particles
+// (the orthokinetic swing), from the difference of their series; zero for equal states.
+double relative_swing(const PeriodicState& a, const PeriodicState& b);
+
 // Computes and caches the periodic state per (radius, density): merged particles take the state of
 // their new size. Deterministic: a state depends only on its key.
 class PeriodicStates {

@@ -124,3 +124,28 @@ TEST(Averaged, VolumeResumeEqualsUninterrupted) {
   const auto full = test::expect_resume_equals_uninterrupted(dense_averaged(0.004), 2, 4, "sonodem_test_resume_averaged");
   std::filesystem::remove_all(full.parent_path());
 }
+
+TEST(PeriodicState, RelativeSwingBoundsTheRelativeOscillation) {
+  // The bound of |xi_a - xi_b| used by the contact search and the step limit (docs/averaged.md 3):
+  // above the sampled maximum, far below the sum of the excursions for similar sizes, zero for one size.
+  const PhysicsSet ps = with_gravity(bare_physics(1400.0, 1.218, DragLaw::oseen));
+  PeriodicStates states(ps);
+  const PeriodicState& a = states.get(0.8e-6, 2236.66);
+  const PeriodicState& b = states.get(1.0e-6, 2236.66);
+  const PeriodicState& c = states.get(1.65e-6, 2236.66);
+  EXPECT_NEAR(relative_swing(a, a), 0.0, 1e-18);
+  for (const PeriodicState* other : {&b, &c}) {
+    double sampled = 0.0;
+    for (int k = 0; k <= 512; ++k) {
+      const double t = k / 512.0 / 1400.0;
+      double xa, za, xb, zb;
+      a.displacement(t, xa, za);
+      other->displacement(t, xb, zb);
+      sampled = std::max(sampled, std::hypot(xa - xb, za - zb));
+    }
+    const double bound = relative_swing(a, *other);
+    EXPECT_GE(bound, sampled);
+    EXPECT_LT(bound, 1.5 * sampled);
+    EXPECT_LT(bound, a.excursion + other->excursion);
+  }
+}

@@ -90,10 +90,10 @@ TEST(Table1, PrescribedEntrainmentBracketsThePaperAtLowFrequency) {
 }
 
 // The period-averaged integrator against the resolved exponential scheme (n = 250), both
-// tangential conventions: every row where the pair meets within 5 %, the mean within 3 %, and the
-// same rows meet (docs/averaged.md).
+// tangential conventions and with the viscous radiation pressure: every row where the pair meets
+// within 5 %, the mean within 3 %, and the same rows meet (docs/averaged.md 5).
 TEST(Table1, AveragedSchemeWithinFivePercentOfResolved) {
-  for (const char* convention : {"wake.tangential=paper", "wake.tangential=oseen"}) {
+  for (const char* convention : {"wake.tangential=paper", "wake.tangential=oseen", "radiation_pressure.enabled=true"}) {
     const auto resolved = run_all({convention});
     const auto averaged = run_all({convention, "integrator.scheme=averaged"});
     double sum = 0.0;
@@ -109,4 +109,22 @@ TEST(Table1, AveragedSchemeWithinFivePercentOfResolved) {
     ASSERT_GT(met, 0);
     EXPECT_LT(std::abs(sum / met), 0.03) << convention;
   }
+}
+
+// With the radiation pressure the wake attraction and the radiation repulsion nearly cancel on the
+// axis, so the agglomeration time is sensitive to any drift error: there the resolved scheme at
+// n = 250 is itself up to 5 % early. The averaged scheme's predictor-corrector converges to the
+// resolved scheme's fine-step limit (n = 4000): every row within 2 %, the mean within 1 %
+// (docs/averaged.md 5).
+TEST(Table1, AveragedSchemeWithRadiationPressureMatchesTheFineResolvedStep) {
+  const auto resolved = run_all({"radiation_pressure.enabled=true", "integrator.steps_per_period=4000"});
+  const auto averaged = run_all({"radiation_pressure.enabled=true", "integrator.scheme=averaged"});
+  double sum = 0.0;
+  for (std::size_t k = 0; k < resolved.size(); ++k) {
+    ASSERT_TRUE(resolved[k].agglomerated && averaged[k].agglomerated) << "row " << k + 1;
+    const double dev = (averaged[k].t_agg_s - resolved[k].t_agg_s) / resolved[k].t_agg_s;
+    EXPECT_LT(std::abs(dev), 0.02) << "row " << k + 1;
+    sum += dev;
+  }
+  EXPECT_LT(std::abs(sum / static_cast<double>(resolved.size())), 0.01);
 }
