@@ -1,22 +1,32 @@
 #!/usr/bin/env bash
 # The averaged and the resolved scheme side by side in one run: the 145 dB, 333-particle fly-ash
-# volume to T_END (default 0.2 s), wall time, pair evaluations and N/N0 of each.
-# Usage: bench/averaged_vs_resolved.sh [SONODEM] [T_END] [CONVENTION]
+# volume to T_END (default 0.2 s), wall time, pair evaluations and N/N0 of each; the averaged
+# scheme once per value in CORRECTIONS (integrator.corrections, default "3": the default only).
+# Usage: bench/averaged_vs_resolved.sh [SONODEM] [T_END] [CONVENTION] [CORRECTIONS...]
 set -euo pipefail
 prog=${1:-build/sonodem}
 t_end=${2:-0.2}
 conv=${3:-paper}
+shift $(( $# < 3 ? $# : 3 ))
+corrections=("${@:-3}")
 case_file=$(dirname "$0")/../examples/flyash/145dB_333_a720.toml
 out=$(mktemp -d)
 printf '%-12s %10s %14s %14s %8s\n' scheme wall_s pair_evals evals_per_sim_s N/N0
-for scheme in exponential averaged; do
+run() {  # label, then the --set arguments
+  local label=$1
+  shift
+  local start end evals n
   start=$(date +%s.%N)
-  "$prog" run "$case_file" -o "$out/$scheme" --set run.t_end="$t_end" --set wake.tangential="$conv" \
-    --set integrator.scheme="$scheme" 2> "$out/$scheme.err" > "$out/$scheme.out"
+  "$prog" run "$case_file" -o "$out/$label" --set run.t_end="$t_end" --set wake.tangential="$conv" "$@" \
+    2> "$out/$label.err" > "$out/$label.out"
   end=$(date +%s.%N)
-  evals=$(grep -o 'wake pair evaluations: [0-9.e+]*' "$out/$scheme.err" | awk '{print $4}')
-  n=$(grep -o 'N/N0 = [0-9.]*' "$out/$scheme.out" | awk '{print $3}')
-  awk -v s="$scheme" -v a="$start" -v b="$end" -v e="$evals" -v t="$t_end" -v n="$n" \
+  evals=$(grep -o 'wake pair evaluations: [0-9.e+]*' "$out/$label.err" | awk '{print $4}')
+  n=$(grep -o 'N/N0 = [0-9.]*' "$out/$label.out" | awk '{print $3}')
+  awk -v s="$label" -v a="$start" -v b="$end" -v e="$evals" -v t="$t_end" -v n="$n" \
     'BEGIN { printf "%-12s %10.2f %14.4g %14.4g %8s\n", s, b - a, e, e / t, n }'
+}
+run exponential --set integrator.scheme=exponential
+for k in "${corrections[@]}"; do
+  run "averaged-c$k" --set integrator.scheme=averaged --set integrator.corrections="$k"
 done
 rm -rf "$out"
