@@ -121,16 +121,17 @@ static void BM_WakeRowAvx512Contiguous(benchmark::State& state) {
     const double r[8] = {d.x, d.y, d.z, s.e_u.x, s.e_u.y, s.e_u.z, s.k, s.a0};
     std::copy(r, r + 8, rec + 8 * q);
   }
-  std::vector<std::uint32_t> partner(n + 8);
-  for (int q = 0; q < n + 8; ++q) partner[q] = static_cast<std::uint32_t>(q % n);
-  std::vector<double> zero(n + 8, 0.0);
+  NeighbourList row;  // partners 0 .. n-1 at zero shift, packed as the simulation packs them
+  for (int q = 0; q < n; ++q) row.add(static_cast<std::uint32_t>(q), 0, 0, 0);
+  row.close_row();
+  row.finish();
+  const PackedEntries entries = row.packed();
   std::uint64_t pairs = 0;
   double xi = 0.0;
   for (auto _ : state) {
     double w[3];
     xi += 1e-15;
-    pairs += avx512::wake_row(rec, partner.data(), zero.data(), zero.data(), zero.data(), xi, 0.0, 0.0, 0, n,
-                              0.576e-3 * 0.576e-3, -1.0, w);
+    pairs += avx512::wake_row(rec, entries, xi, 0.0, 0.0, 0, n, 0.576e-3 * 0.576e-3, -1.0, w);
     benchmark::DoNotOptimize(w[0] + w[1] + w[2]);
   }
   state.counters["pairs/s"] = benchmark::Counter(static_cast<double>(pairs), benchmark::Counter::kIsRate);

@@ -27,6 +27,7 @@ add_executable(sonodem_unit
   unit/test_input_limits.cpp
   unit/test_stats.cpp
   unit/test_volume.cpp
+  unit/test_neighbours.cpp
   unit/test_streaming.cpp
   unit/test_streaming_wake.cpp
   unit/test_averaged.cpp
@@ -105,7 +106,7 @@ add_test(NAME cli.sigkill_five_times
 set_tests_properties(cli.sigkill_five_times PROPERTIES PASS_REGULAR_EXPRESSION "1 passed, 0 failed" TIMEOUT 400)
 add_test(NAME cli.checkpoint_damage
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/cli_checkpoint.sh $<TARGET_FILE:sonodem> ${FLYASH} ${CMAKE_CURRENT_BINARY_DIR}/cli_checkpoint)
-set_tests_properties(cli.checkpoint_damage PROPERTIES PASS_REGULAR_EXPRESSION "11 passed, 0 failed" TIMEOUT 300)
+set_tests_properties(cli.checkpoint_damage PROPERTIES PASS_REGULAR_EXPRESSION "12 passed, 0 failed" TIMEOUT 300)
 add_test(NAME cli.volume_outputs_run
   COMMAND sonodem run ${FLYASH} -q -o ${CMAKE_CURRENT_BINARY_DIR}/vtk_run --set run.t_end=0.004 --set output.vtk_interval=0.001
           --set output.interval=0.001 --set volume.count=300)

@@ -1,32 +1,82 @@
 #include "core/neighbours.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
+#include <string>
 
 #include "core/serialize.hpp"
 
 namespace sonodem {
 
-void NeighbourList::clear() {
+void NeighbourList::set_bits(int bits) {
+  bits_ = bits;
+  for (int f = 0; f < static_cast<int>(shift_of_.size()); ++f)
+    shift_of_[f] = f < (1 << bits_) ? static_cast<double>(f - bias()) * edge_ : 0.0;
+}
+
+int NeighbourList::bits_for(int far, std::uint64_t index) {
+  for (int bits = 2; bits <= kMaxImageBits; ++bits)
+    if (far <= (1 << (bits - 1)) - 1 && index < (std::uint64_t{1} << (32 - 3 * bits))) return bits;
+  return 0;
+}
+
+namespace {
+[[noreturn]] void does_not_fit(int far, std::uint64_t index) {
+  throw std::length_error("the neighbour list cannot pack partner " + std::to_string(index) + " at a periodic image " +
+                          std::to_string(far) + " box edges away into one 32-bit entry (at most 2^26 particles with "
+                          "the wake cutoff plus skin below the box edge, 2^23 within 3 box edges, 2^20 within 7); "
+                          "use fewer particles or a larger box (volume.count, wake.cutoff_factor)");
+}
+}  // namespace
+
+void NeighbourList::clear(double edge, int max_image, std::size_t particles) {
   start_.assign(1, 0);
-  partner_.clear(); sx_.clear(); sy_.clear(); sz_.clear();
+  word_.clear();
+  edge_ = edge;
+  const std::uint64_t top = particles > 0 ? particles - 1 : 0;
+  const int bits = bits_for(max_image, top);
+  if (bits == 0) does_not_fit(max_image, top);
+  set_bits(bits);
+}
+
+void NeighbourList::widen(std::uint32_t j, int a, int b, int c) {
+  // A positive image may reach bias + 1: pass the equivalent symmetric range.
+  const auto need = [](int v) { return v > 0 ? v - 1 : -v; };
+  const int far = std::max({need(a), need(b), need(c), bias()});
+  std::vector<std::array<int, 3>> images(word_.size());
+  std::vector<std::uint32_t> index(word_.size());
+  std::uint32_t top = j;
+  for (std::uint32_t k = 0; k < word_.size(); ++k) {
+    images[k] = image(k);
+    index[k] = partner(k);
+    top = std::max(top, index[k]);
+  }
+  const int bits = bits_for(far, top);
+  if (bits == 0) does_not_fit(std::max({std::abs(a), std::abs(b), std::abs(c)}), j);
+  set_bits(bits);
+  for (std::uint32_t k = 0; k < word_.size(); ++k) word_[k] = encode(index[k], images[k][0], images[k][1], images[k][2]);
 }
 
 void NeighbourList::finish() {
-  partner_.resize(start_.back());  // drop an earlier padding
-  sx_.resize(start_.back()); sy_.resize(start_.back()); sz_.resize(start_.back());
-  for (std::uint32_t k = 0; k < kPadding; ++k) add(0, {});
+  word_.resize(start_.back());  // drop an earlier padding
+  for (std::uint32_t k = 0; k < kPadding; ++k) word_.push_back(encode(0, 0, 0, 0));
 }
 
 void NeighbourList::append_rows(const NeighbourList& other) {
   const auto offset = start_.back();
-  const auto used = static_cast<std::ptrdiff_t>(other.start_.back());  // without its padding
-  partner_.resize(offset); sx_.resize(offset); sy_.resize(offset); sz_.resize(offset);
+  const auto used = other.start_.back();  // without its padding
+  word_.resize(offset);
   for (std::size_t i = 1; i < other.start_.size(); ++i) start_.push_back(other.start_[i] + offset);
-  partner_.insert(partner_.end(), other.partner_.begin(), other.partner_.begin() + used);
-  sx_.insert(sx_.end(), other.sx_.begin(), other.sx_.begin() + used);
-  sy_.insert(sy_.end(), other.sy_.begin(), other.sy_.begin() + used);
-  sz_.insert(sz_.end(), other.sz_.begin(), other.sz_.begin() + used);
+  if (other.bits_ == bits_) {
+    word_.insert(word_.end(), other.word_.begin(), other.word_.begin() + used);
+    return;
+  }
+  for (std::uint32_t k = 0; k < used; ++k) {
+    const auto im = other.image(k);
+    add(other.partner(k), im[0], im[1], im[2]);
+  }
 }
 
 void NeighbourList::remap(const std::vector<std::uint32_t>& new_index) {
@@ -36,14 +86,13 @@ void NeighbourList::remap(const std::vector<std::uint32_t>& new_index) {
   for (std::size_t i = 0; i + 1 < start_.size(); ++i) {
     if (new_index[i] == gone) continue;
     for (std::uint32_t k = start_[i]; k < start_[i + 1]; ++k) {
-      const std::uint32_t j = new_index[partner_[k]];
+      const std::uint32_t j = new_index[partner(k)];
       if (j == gone) continue;
-      partner_[out] = j; sx_[out] = sx_[k]; sy_[out] = sy_[k]; sz_[out] = sz_[k];
-      ++out;
+      word_[out++] = (word_[k] & ~index_mask()) | j;  // j only shrinks: it fits
     }
     start.push_back(static_cast<std::uint32_t>(out));
   }
-  partner_.resize(out); sx_.resize(out); sy_.resize(out); sz_.resize(out);
+  word_.resize(out);
   start_ = std::move(start);
   finish();
 }
@@ -52,29 +101,27 @@ void NeighbourList::keep_rows(const std::vector<char>& keep) {
   std::size_t out = 0;
   std::vector<std::uint32_t> start{0};
   for (std::size_t i = 0; i + 1 < start_.size(); ++i) {
-    for (std::uint32_t k = start_[i]; k < start_[i + 1] && keep[i]; ++k) {
-      partner_[out] = partner_[k]; sx_[out] = sx_[k]; sy_[out] = sy_[k]; sz_[out] = sz_[k];
-      ++out;
-    }
+    for (std::uint32_t k = start_[i]; k < start_[i + 1] && keep[i]; ++k) word_[out++] = word_[k];
     start.push_back(static_cast<std::uint32_t>(out));
   }
-  partner_.resize(out); sx_.resize(out); sy_.resize(out); sz_.resize(out);
+  word_.resize(out);
   start_ = std::move(start);
   finish();
 }
 
 void NeighbourList::build_all_pairs(std::size_t n) {
   clear();
+  reserve(n * (n > 0 ? n - 1 : 0));
   for (std::size_t i = 0; i < n; ++i) {
     for (std::size_t j = 0; j < n; ++j)
-      if (j != i) add(static_cast<std::uint32_t>(j), {});
+      if (j != i) add(static_cast<std::uint32_t>(j), 0, 0, 0);
     close_row();
   }
   finish();
 }
 
 void NeighbourList::build_brute_force(const Particles& p, const Box& box, double cutoff) {
-  clear();
+  clear(box.periodic ? box.edge : 0.0);
   const std::size_t n = p.size();
   const int reach = box.periodic ? static_cast<int>(std::ceil(cutoff / box.edge)) + 1 : 0;
   const double rc2 = cutoff * cutoff;
@@ -82,14 +129,15 @@ void NeighbourList::build_brute_force(const Particles& p, const Box& box, double
     for (std::size_t j = 0; j < n; ++j) {
       // Base image: the minimum image of j relative to i; others are whole box shifts of it.
       const Vec3 d = p.position(i) - p.position(j);
-      const Vec3 base = box.periodic ? d - box.minimum_image(d) : Vec3{};
-      for (int a = -reach; a <= reach; ++a)
-        for (int b = -reach; b <= reach; ++b)
-          for (int c = -reach; c <= reach; ++c) {
-            const Vec3 shift = base + Vec3{a * box.edge, b * box.edge, c * box.edge};
+      const auto base = [&](double v) { return box.periodic ? static_cast<int>(std::nearbyint(v / box.edge)) : 0; };
+      const int ba = base(d.x), bb = base(d.y), bc = base(d.z);
+      for (int a = ba - reach; a <= ba + reach; ++a)
+        for (int b = bb - reach; b <= bb + reach; ++b)
+          for (int c = bc - reach; c <= bc + reach; ++c) {
+            const Vec3 shift{a * box.edge, b * box.edge, c * box.edge};
             const Vec3 r = d - shift;
-            if (dot(r, r) > rc2 || (j == i && dot(shift, shift) == 0.0)) continue;  // never i at zero shift
-            add(static_cast<std::uint32_t>(j), shift);
+            if (dot(r, r) > rc2 || (j == i && a == 0 && b == 0 && c == 0)) continue;  // never i at zero shift
+            add(static_cast<std::uint32_t>(j), a, b, c);
           }
     }
     close_row();
@@ -98,13 +146,23 @@ void NeighbourList::build_brute_force(const Particles& p, const Box& box, double
 }
 
 void NeighbourList::save(std::ostream& out) const {
-  write_vector(out, start_); write_vector(out, partner_);
-  write_vector(out, sx_); write_vector(out, sy_); write_vector(out, sz_);
+  write_value(out, edge_);
+  write_value(out, static_cast<std::int32_t>(bits_));
+  write_vector(out, start_);
+  write_vector(out, word_);
 }
 
 void NeighbourList::load(std::istream& in) {
-  read_vector(in, start_); read_vector(in, partner_);
-  read_vector(in, sx_); read_vector(in, sy_); read_vector(in, sz_);
+  double edge = 0.0;
+  std::int32_t bits = 0;
+  read_value(in, edge);
+  read_value(in, bits);
+  if (bits < 2 || bits > kMaxImageBits || !(edge >= 0.0)) throw std::runtime_error("checkpoint is corrupt");
+  edge_ = edge;
+  set_bits(bits);
+  read_vector(in, start_);
+  read_vector(in, word_);
+  if (start_.empty() || word_.size() < start_.back()) throw std::runtime_error("checkpoint is corrupt");
 }
 
 }  // namespace sonodem

@@ -1,10 +1,19 @@
 #pragma once
 // Neighbour list in compressed-row form: the partners of particle i are the entries
-// begin(i) .. end(i)-1, each a particle index j and the shift of the periodic image of j that is
-// used, so that r_ij = x_i - (x_j + shift). A particle may appear several times with different
-// shifts (all images within the cutoff), and i may be its own partner at a nonzero shift
-// (docs/model.md section 5). Effects gather over these lists; builders sort the particles in space
-// so that the partners of i lie close together in memory.
+// begin(i) .. end(i)-1, each a particle index j and the periodic image of j that is used, so that
+// r_ij = x_i - (x_j + shift) with shift = (a, b, c) L. A particle may appear several times with
+// different images (all images within the cutoff), and i may be its own partner at a nonzero
+// image (docs/model.md section 5). Effects gather over these lists; builders sort the particles in
+// space so that the partners of i lie close together in memory.
+//
+// Memory (issue 8): one 32-bit word per entry, the index j in the low bits and above it the three
+// image numbers in `image_bits()` bits each (stored with a bias). Two bits per axis (images -1..2)
+// suffice whenever the cutoff plus skin is below the box edge and leave 26 bits (67 million
+// particles); farther images take more bits (3: -3..4 and 8 million particles, ..., 8: -127..128
+// and 256 particles), chosen at clear() or widened when a builder adds a farther image. Kernels
+// read the shift of a field value from a table of doubles that holds exactly (field - bias) L,
+// the value the builders used to store per entry.
+#include <array>
 #include <cstdint>
 #include <iosfwd>
 #include <vector>
@@ -13,6 +22,18 @@
 #include "core/particles.hpp"
 
 namespace sonodem {
+
+// What a vector row kernel reads of a list: entry q is word[q]; j = word[q] & index_mask; the
+// shift along axis d [m] is shift_of[(word[q] >> (image_shift + d * image_bits)) & field_mask];
+// with image_bits <= 3 the table has at most 8 values (one vector register).
+struct PackedEntries {
+  const std::uint32_t* word;
+  std::uint32_t index_mask;
+  std::uint32_t field_mask;
+  int image_shift;
+  int image_bits;
+  const double* shift_of;  // 2^image_bits values, at least 8
+};
 
 class NeighbourList {
  public:
@@ -24,30 +45,48 @@ class NeighbourList {
 
   std::size_t particles() const { return start_.size() - 1; }
   std::uint64_t entries() const { return start_.back(); }
+  // Bytes held by the list (its capacity).
+  std::size_t bytes() const { return (start_.capacity() + word_.capacity()) * sizeof(std::uint32_t); }
   // Vector kernels may read up to kPadding entries past the end of a row (and mask them off):
   // finish() appends that many harmless entries after the last row.
   static constexpr std::uint32_t kPadding = 8;
+  static constexpr int kMaxImageBits = 8;
   std::uint32_t begin(std::size_t i) const { return start_[i]; }
   std::uint32_t end(std::size_t i) const { return start_[i + 1]; }
-  const std::uint32_t* partners() const { return partner_.data(); }
-  const double* shift_x() const { return sx_.data(); }
-  const double* shift_y() const { return sy_.data(); }
-  const double* shift_z() const { return sz_.data(); }
+  std::uint32_t partner(std::uint32_t k) const { return word_[k] & index_mask(); }
+  std::array<int, 3> image(std::uint32_t k) const {
+    const std::uint32_t w = word_[k] >> index_bits();
+    return {field(w, 0) - bias(), field(w, 1) - bias(), field(w, 2) - bias()};
+  }
+  Vec3 shift(std::uint32_t k) const {
+    const std::uint32_t w = word_[k] >> index_bits();
+    return {shift_of_[field(w, 0)], shift_of_[field(w, 1)], shift_of_[field(w, 2)]};
+  }
+  int image_bits() const { return bits_; }
+  double edge() const { return edge_; }
+  PackedEntries packed() const {
+    return {word_.data(), index_mask(), (1u << bits_) - 1u, index_bits(), bits_, shift_of_.data()};
+  }
 
   template <class Fn>  // fn(std::uint32_t j, const Vec3& shift)
   void for_each_partner(std::size_t i, Fn&& fn) const {
-    for (std::uint32_t k = start_[i]; k < start_[i + 1]; ++k) fn(partner_[k], Vec3{sx_[k], sy_[k], sz_[k]});
+    for (std::uint32_t k = start_[i]; k < start_[i + 1]; ++k) fn(partner(k), shift(k));
   }
 
-  // Filling for builders: rows in order of i.
-  void clear();
-  void add(std::uint32_t j, const Vec3& shift) {
-    partner_.push_back(j); sx_.push_back(shift.x); sy_.push_back(shift.y); sz_.push_back(shift.z);
+  // Filling for builders: rows in order of i; images are whole box edges of length `edge`. The
+  // image bits are chosen for images up to +-max_image and indices below `particles` (throws
+  // std::length_error when they do not fit one word), so that add() only widens for builders
+  // that did not know their range.
+  void clear(double edge = 0.0, int max_image = 1, std::size_t particles = 0);
+  void reserve(std::size_t entries) { word_.reserve(entries + kPadding); }
+  void add(std::uint32_t j, int a, int b, int c) {
+    if (j > index_mask() || !fits(a) || !fits(b) || !fits(c)) widen(j, a, b, c);
+    word_.push_back(encode(j, a, b, c));
   }
-  void close_row() { start_.push_back(static_cast<std::uint32_t>(partner_.size())); }
+  void close_row() { start_.push_back(static_cast<std::uint32_t>(word_.size())); }
   // Ends a build: pads past the last row (see kPadding).
   void finish();
-  // Appends the rows of another list (built for the next particles) to this one.
+  // Appends the rows of another list (built for the next particles, same edge) to this one.
   void append_rows(const NeighbourList& other);
   // After merges: drops removed particles (new_index == UINT32_MAX) and renumbers the rest,
   // keeping the order of the remaining entries.
@@ -60,9 +99,25 @@ class NeighbourList {
   friend bool operator==(const NeighbourList&, const NeighbourList&) = default;
 
  private:
+  int index_bits() const { return 32 - 3 * bits_; }
+  std::uint32_t index_mask() const { return (1u << index_bits()) - 1u; }
+  int bias() const { return (1 << (bits_ - 1)) - 1; }
+  int field(std::uint32_t w, int axis) const { return static_cast<int>((w >> (axis * bits_)) & ((1u << bits_) - 1u)); }
+  bool fits(int a) const { return a >= -bias() && a <= bias() + 1; }
+  std::uint32_t encode(std::uint32_t j, int a, int b, int c) const {
+    const auto f = [&](int v, int axis) { return static_cast<std::uint32_t>(v + bias()) << (index_bits() + axis * bits_); };
+    return j | f(a, 0) | f(b, 1) | f(c, 2);
+  }
+  // Re-encodes the entries with more image bits so that (j, a, b, c) fits, or throws.
+  void widen(std::uint32_t j, int a, int b, int c);
+  static int bits_for(int far, std::uint64_t index);  // 0: none fits
+  void set_bits(int bits);
+
   std::vector<std::uint32_t> start_{0};
-  std::vector<std::uint32_t> partner_;
-  std::vector<double> sx_, sy_, sz_;
+  std::vector<std::uint32_t> word_;
+  int bits_ = 2;
+  double edge_ = 0.0;                        // [m]
+  std::array<double, 1 << kMaxImageBits> shift_of_{};  // (field - bias) edge [m]
 };
 
 }  // namespace sonodem

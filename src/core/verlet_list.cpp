@@ -18,6 +18,7 @@ struct Grid {
   int n = 1;          // cells per edge
   double cell = 0.0;  // cell edge [m]
   int reach = 1;      // cells to visit on each side
+  int max_image = 1;  // the farthest periodic image visited, in box edges
   const std::uint32_t* start = nullptr;  // particles of cell c: start[c] .. start[c+1]-1 (sorted)
 
   std::size_t index(int a, int b, int c) const { return (static_cast<std::size_t>(a) * n + b) * n + c; }
@@ -36,7 +37,7 @@ void build_rows(const Particles& p, const Box& box, const Grid& g, double wake_r
   const double *__restrict px = p.x.data(), *__restrict py = p.y.data(), *__restrict pz = p.z.data();
   const double* __restrict radius = p.radius.data();
   std::vector<double> r2(64);
-  out.clear();
+  out.clear(L, g.max_image, p.size());
   for (std::size_t i = i0; i < i1; ++i) {
     if (owner && owner[i] != rank) {
       out.close_row();
@@ -69,7 +70,7 @@ void build_rows(const Particles& p, const Box& box, const Grid& g, double wake_r
           for (std::uint32_t t = 0; t < m; ++t) {
             const std::uint32_t j = jb + t;
             if (zero_shift && j == i) continue;
-            if (d2[t] <= wake_r2) out.add(j, shift);
+            if (d2[t] <= wake_r2) out.add(j, wa, wb, wc);
             const double contact = radius[i] + radius[j] + skin;
             if (j > i && d2[t] <= contact * contact) contacts.push_back({static_cast<std::uint32_t>(i), j});
           }
@@ -100,6 +101,7 @@ void VerletCellStrategy::build(Particles& p, const Box& box, NeighbourList& list
   g.n = static_cast<int>(std::clamp(std::floor(2.0 * L / search_r), 1.0, static_cast<double>(cap)));  // no int overflow
   g.cell = L / g.n;
   g.reach = static_cast<int>(std::ceil(search_r / g.cell));
+  g.max_image = std::max(-floor_div(-g.reach, g.n), floor_div(g.n - 1 + g.reach, g.n));
 
   // Sort the particles by cell (stable), so that a cell is a range of indices.
   cell_of_.resize(n);
@@ -121,22 +123,28 @@ void VerletCellStrategy::build(Particles& p, const Box& box, NeighbourList& list
   }
   const int* owner = rank_of_ ? owner_.data() : nullptr;
 
-  // Rows in blocks, one block per thread, concatenated in order: the list does not depend on the
-  // number of threads.
+  // Rows in chunks of kRows per thread, built in parallel into small per-thread lists and
+  // appended in order: the list does not depend on the number of threads, and the build needs no
+  // second copy of it. The reserve is virtual memory: only the pages written become resident.
+  constexpr std::size_t kRows = 1024;
   const int threads = n >= 256 ? omp_get_max_threads() : 1;
   blocks_.resize(static_cast<std::size_t>(threads));
   block_contacts_.resize(static_cast<std::size_t>(threads));
-#pragma omp parallel for num_threads(threads) schedule(static, 1)
-  for (int t = 0; t < threads; ++t) {
-    const std::size_t i0 = n * static_cast<std::size_t>(t) / threads, i1 = n * static_cast<std::size_t>(t + 1) / threads;
-    block_contacts_[t].clear();
-    build_rows(p, box, g, wake_r, search_r, reach, i0, i1, owner, rank_, blocks_[t], block_contacts_[t]);
-  }
-  list.clear();
+  list.clear(L, g.max_image, n);  // throws here, not in the threads, when it cannot pack them
+  const double expected = static_cast<double>(n) * static_cast<double>(n) / (L * L * L) * 4.18879 * wake_r * wake_r * wake_r;
+  list.reserve(static_cast<std::size_t>(std::min(1.5 * expected, 0.5 * static_cast<double>(UINT32_MAX))));
   contacts_.clear();
-  for (int t = 0; t < threads; ++t) {
-    list.append_rows(blocks_[t]);
-    contacts_.insert(contacts_.end(), block_contacts_[t].begin(), block_contacts_[t].end());
+  for (std::size_t c0 = 0; c0 < n; c0 += kRows * static_cast<std::size_t>(threads)) {
+#pragma omp parallel for num_threads(threads) schedule(static, 1)
+    for (int t = 0; t < threads; ++t) {
+      const std::size_t i0 = std::min(n, c0 + kRows * static_cast<std::size_t>(t)), i1 = std::min(n, i0 + kRows);
+      block_contacts_[t].clear();
+      build_rows(p, box, g, wake_r, search_r, reach, i0, i1, owner, rank_, blocks_[t], block_contacts_[t]);
+    }
+    for (int t = 0; t < threads; ++t) {
+      list.append_rows(blocks_[t]);
+      contacts_.insert(contacts_.end(), block_contacts_[t].begin(), block_contacts_[t].end());
+    }
   }
   list.finish();
   std::sort(contacts_.begin(), contacts_.end(), [](const ContactPair& a, const ContactPair& b) {

@@ -15,7 +15,9 @@
 
 namespace sonodem {
 
-inline constexpr std::uint32_t kCheckpointVersion = 2;
+// 3: neighbour-list entries packed in one 32-bit word each (issue 8); 2 stored three doubles of
+// image shift per entry.
+inline constexpr std::uint32_t kCheckpointVersion = 3;
 
 // A checkpoint that cannot be used (missing, truncated, corrupted, another format version, another
 // case): bad input to `sonodem resume`, exit status 2. Nothing has been modified when it is thrown.

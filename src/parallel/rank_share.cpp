@@ -70,8 +70,8 @@ GatheredLists gather_lists(Comm& comm, const NeighbourList& local, const VerletC
     if (owner[i] != me) continue;
     pack(rows, local.end(i) - local.begin(i));
     for (std::uint32_t k = local.begin(i); k < local.end(i); ++k) {
-      pack(rows, local.partners()[k]);
-      pack(rows, Vec3{local.shift_x()[k], local.shift_y()[k], local.shift_z()[k]});
+      pack(rows, local.partner(k));
+      pack(rows, local.image(k));
     }
   }
   std::vector<char> pairs;
@@ -86,13 +86,14 @@ GatheredLists gather_lists(Comm& comm, const NeighbourList& local, const VerletC
     cursor[k] = base;
     base += row_counts[k];
   }
-  out.list.clear();
+  out.list.clear(local.edge());
   for (std::size_t i = 0; i < local.particles(); ++i) {
     const char*& c = cursor[static_cast<std::size_t>(owner[i])];
     const auto m = unpack<std::uint32_t>(c);
     for (std::uint32_t k = 0; k < m; ++k) {
       const auto j = unpack<std::uint32_t>(c);
-      out.list.add(j, unpack<Vec3>(c));
+      const auto im = unpack<std::array<int, 3>>(c);
+      out.list.add(j, im[0], im[1], im[2]);
     }
     out.list.close_row();
   }

@@ -134,7 +134,7 @@ void RadiationPressure<Evaluator>::accumulate(const EffectContext& ctx, EffectSu
     if (use_kernel) {
       strength_re_.resize(n); strength_im_.resize(n);
       for (std::size_t j = 0; j < n; ++j) { strength_re_[j] = strength_[j].real(); strength_im_[j] = strength_[j].imag(); }
-      kernel = {nl.partners(), nl.shift_x(), nl.shift_y(), nl.shift_z(), p.x.data(), p.y.data(), p.z.data(),
+      kernel = {nl.packed(), p.x.data(), p.y.data(), p.z.data(),
                 strength_re_.data(), strength_im_.data(), rc2, eval_.medium.delta,
                 viscous_kernel_near_m(eval_.medium.delta), eval_.medium.k_acoustic,
                 3.0 / (8.0 * kPi * eval_.medium.omega * eval_.medium.omega * eval_.medium.gas_density)};

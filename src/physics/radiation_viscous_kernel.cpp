@@ -50,8 +50,10 @@ inline double exp_neg(double x) {
 // This file is compiled with -ffast-math for the vector exp and sincos (no infinities arise:
 // masked lanes use r = delta: a lane with exp(-1e4) would take libmvec's slow scalar path).
 ViscousRowResult viscous_radiation_row(const ViscousRowData& d, std::uint32_t m, std::int64_t kb, std::int64_t ke) {
-  const std::uint32_t* __restrict partner = d.partner;
-  const double *__restrict sx = d.sx, *__restrict sy = d.sy, *__restrict sz = d.sz;
+  const std::uint32_t* __restrict word = d.entries.word;
+  const double* __restrict shift_of = d.entries.shift_of;
+  const std::uint32_t index_mask = d.entries.index_mask, field_mask = d.entries.field_mask;
+  const int at_x = d.entries.image_shift, at_y = at_x + d.entries.image_bits, at_z = at_y + d.entries.image_bits;
   const double *__restrict px = d.px, *__restrict py = d.py, *__restrict pz = d.pz;
   const double *__restrict dre = d.d_re, *__restrict dim = d.d_im;
   const double xm = px[m], ym = py[m], zm = pz[m], dmr = dre[m], dmi = dim[m];
@@ -63,8 +65,10 @@ ViscousRowResult viscous_radiation_row(const ViscousRowData& d, std::uint32_t m,
   const std::int64_t kv = kb + (ke - kb + lanes - 1) / lanes * lanes;
 #pragma omp simd reduction(+ : fx, fy, fz, evaluated, near)
   for (std::int64_t q = kb; q < kv; ++q) {
-    const std::uint32_t j = partner[q];
-    const double dx = xm - px[j] - sx[q], dy = ym - py[j] - sy[q], dz = zm - pz[j] - sz[q];
+    const std::uint32_t wq = word[q], j = wq & index_mask;
+    const double sx = shift_of[(wq >> at_x) & field_mask], sy = shift_of[(wq >> at_y) & field_mask],
+                 sz = shift_of[(wq >> at_z) & field_mask];
+    const double dx = xm - px[j] - sx, dy = ym - py[j] - sy, dz = zm - pz[j] - sz;
     const double r2 = dx * dx + dy * dy + dz * dz;
     const bool within = q < ke && r2 <= rc2 && r2 > 0.0;
     const bool use = within && r2 >= near2;

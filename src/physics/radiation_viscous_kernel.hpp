@@ -5,14 +5,15 @@
 // few closer pairs to the exact scalar form (series): it returns how many it left.
 #include <cstdint>
 
+#include "core/neighbours.hpp"
+
 // The separation below which the closed form is left to the series: delta / 4 [m].
 inline double viscous_kernel_near_m(double delta_m) { return 0.25 * delta_m; }
 
 namespace sonodem {
 
 struct ViscousRowData {
-  const std::uint32_t* partner;
-  const double *sx, *sy, *sz;    // image shifts [m]
+  PackedEntries entries;         // partners and image shifts
   const double *px, *py, *pz;    // positions [m]
   const double *d_re, *d_im;     // source strengths D [N]
   double rc2;                    // cutoff^2 [m^2] (a huge number when there is none)

@@ -31,10 +31,7 @@ std::uint64_t wake_row_scalar(const NeighbourList& nl, const Particles& p, std::
 #ifndef SONODEM_WAKE_AVX512
 // Everything the row kernel reads; restrict-qualified so that the compiler keeps it in registers.
 struct WakeRowData {
-  const std::uint32_t* __restrict partner;
-  const double* __restrict sx;
-  const double* __restrict sy;
-  const double* __restrict sz;
+  PackedEntries entries;
   const double* __restrict px;
   const double* __restrict py;
   const double* __restrict pz;
@@ -51,8 +48,10 @@ struct WakeRowData {
 // list's padding and masking those lanes off, so that no scalar remainder (with scalar exp) runs. A plain function over restrict pointers: as a lambda over captured
 // pointers GCC vectorises it with per-lane address arithmetic and runs it four times slower.
 std::uint64_t wake_row(const WakeRowData& d, std::size_t i, std::int64_t kb, std::int64_t ke, double* w) {
-  const std::uint32_t* __restrict partner = d.partner;
-  const double *__restrict sx = d.sx, *__restrict sy = d.sy, *__restrict sz = d.sz;
+  const std::uint32_t* __restrict word = d.entries.word;
+  const double* __restrict shift_of = d.entries.shift_of;
+  const std::uint32_t index_mask = d.entries.index_mask, field_mask = d.entries.field_mask;
+  const int at_x = d.entries.image_shift, at_y = at_x + d.entries.image_bits, at_z = at_y + d.entries.image_bits;
   const double *__restrict px = d.px, *__restrict py = d.py, *__restrict pz = d.pz;
   const double *__restrict eux = d.eux, *__restrict euy = d.euy, *__restrict euz = d.euz;
   const double *__restrict kk = d.k, *__restrict aa = d.a0;
@@ -63,8 +62,10 @@ std::uint64_t wake_row(const WakeRowData& d, std::size_t i, std::int64_t kb, std
   const std::int64_t kv = kb + (ke - kb + lanes - 1) / lanes * lanes;
 #pragma omp simd reduction(+ : wx, wy, wz, count) simdlen(8)
   for (std::int64_t q = kb; q < kv; ++q) {
-    const std::uint32_t j = partner[q];
-    const double dx = xi - px[j] - sx[q], dy = yi - py[j] - sy[q], dz = zi - pz[j] - sz[q];
+    const std::uint32_t wq = word[q], j = wq & index_mask;
+    const double sx = shift_of[(wq >> at_x) & field_mask], sy = shift_of[(wq >> at_y) & field_mask],
+                 sz = shift_of[(wq >> at_z) & field_mask];
+    const double dx = xi - px[j] - sx, dy = yi - py[j] - sy, dz = zi - pz[j] - sz;
     const double r2 = dx * dx + dy * dy + dz * dz;
     const double a0 = aa[j];
     const bool inside = q < ke && r2 <= rc2 && a0 != 0.0;
@@ -118,12 +119,12 @@ void Wake::accumulate(const EffectContext& ctx, EffectSums& sums) const {
     r[0] = p.x[j]; r[1] = p.y[j]; r[2] = p.z[j];
     r[3] = eux_[j]; r[4] = euy_[j]; r[5] = euz_[j]; r[6] = k_[j]; r[7] = a0_[j];
   }
+  const PackedEntries entries = nl.packed();
   auto long_row = [&](std::size_t i, double* w) {
-    return avx512::wake_row(rec, nl.partners(), nl.shift_x(), nl.shift_y(), nl.shift_z(), p.x[i], p.y[i], p.z[i],
-                            nl.begin(i), nl.end(i), rc2, sigma, w);
+    return avx512::wake_row(rec, entries, p.x[i], p.y[i], p.z[i], nl.begin(i), nl.end(i), rc2, sigma, w);
   };
 #else
-  const WakeRowData d{nl.partners(), nl.shift_x(), nl.shift_y(), nl.shift_z(), p.x.data(), p.y.data(), p.z.data(),
+  const WakeRowData d{nl.packed(), p.x.data(), p.y.data(), p.z.data(),
                       eux_.data(), euy_.data(), euz_.data(), k_.data(), a0_.data(), rc2, sigma};
   auto long_row = [&](std::size_t i, double* w) { return wake_row(d, i, nl.begin(i), nl.end(i), w); };
 #endif

@@ -10,6 +10,8 @@
 
 #include <cstdint>
 
+#include "core/neighbours.hpp"
+
 namespace sonodem::avx512 {
 
 // exp(x) for -700 <= x <= 0: 2^n P(r), r = x - n ln 2 (Cody-Waite), P the degree-12 Taylor
@@ -54,11 +56,24 @@ inline void transpose8(__m512d r[8]) {
   r[7] = _mm512_shuffle_f64x2(u[3], u[7], 0xdd);
 }
 
+// The image shifts of 8 packed entries along one axis [m]: a lookup in the list's table of shifts,
+// so that they are the very doubles (image L) the builder computed; a permutation within one
+// register for images within 3 box edges, else a gather from the table (tiny boxes only).
+inline __m512d shifts(__m512i words, __m512i field_mask, __m128i at, __m512d table8, const double* table, bool small) {
+  const __m512i field = _mm512_and_si512(_mm512_srl_epi64(words, at), field_mask);
+  return small ? _mm512_permutexvar_pd(field, table8) : _mm512_i64gather_pd(field, table, 8);
+}
+
 // Wake at particle (xi, yi, zi) from entries kb .. ke-1; reads up to 7 entries of padding past ke.
-inline std::uint64_t wake_row(const double* __restrict rec, const std::uint32_t* __restrict partner,
-                              const double* __restrict sx, const double* __restrict sy, const double* __restrict sz,
-                              double xi, double yi, double zi, std::int64_t kb, std::int64_t ke, double rc2,
-                              double sigma, double* w) {
+inline std::uint64_t wake_row(const double* __restrict rec, const PackedEntries& e, double xi, double yi, double zi,
+                              std::int64_t kb, std::int64_t ke, double rc2, double sigma, double* w) {
+  const std::uint32_t* __restrict word = e.word;
+  const std::uint32_t index_mask = e.index_mask;
+  const __m512d table = _mm512_loadu_pd(e.shift_of);
+  const bool small = e.image_bits <= 3;
+  const __m512i field_mask = _mm512_set1_epi64(e.field_mask);
+  const __m128i at_x = _mm_cvtsi32_si128(e.image_shift), at_y = _mm_cvtsi32_si128(e.image_shift + e.image_bits),
+                at_z = _mm_cvtsi32_si128(e.image_shift + 2 * e.image_bits);
   const __m512d vxi = _mm512_set1_pd(xi), vyi = _mm512_set1_pd(yi), vzi = _mm512_set1_pd(zi);
   const __m512d one = _mm512_set1_pd(1.0), zero = _mm512_setzero_pd(), vrc2 = _mm512_set1_pd(rc2);
   const __m512i lane = _mm512_set_epi64(7, 6, 5, 4, 3, 2, 1, 0);
@@ -66,11 +81,12 @@ inline std::uint64_t wake_row(const double* __restrict rec, const std::uint32_t*
   std::uint64_t count = 0;
   for (std::int64_t q = kb; q < ke; q += 8) {
     __m512d r[8];
-    for (int k = 0; k < 8; ++k) r[k] = _mm512_load_pd(rec + 8 * static_cast<std::size_t>(partner[q + k]));
+    for (int k = 0; k < 8; ++k) r[k] = _mm512_load_pd(rec + 8 * static_cast<std::size_t>(word[q + k] & index_mask));
     transpose8(r);  // r[0..7] = x, y, z, e_Ux, e_Uy, e_Uz, k, A0
-    const __m512d dx = _mm512_sub_pd(_mm512_sub_pd(vxi, r[0]), _mm512_loadu_pd(sx + q));
-    const __m512d dy = _mm512_sub_pd(_mm512_sub_pd(vyi, r[1]), _mm512_loadu_pd(sy + q));
-    const __m512d dz = _mm512_sub_pd(_mm512_sub_pd(vzi, r[2]), _mm512_loadu_pd(sz + q));
+    const __m512i words = _mm512_cvtepu32_epi64(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(word + q)));
+    const __m512d dx = _mm512_sub_pd(_mm512_sub_pd(vxi, r[0]), shifts(words, field_mask, at_x, table, e.shift_of, small));
+    const __m512d dy = _mm512_sub_pd(_mm512_sub_pd(vyi, r[1]), shifts(words, field_mask, at_y, table, e.shift_of, small));
+    const __m512d dz = _mm512_sub_pd(_mm512_sub_pd(vzi, r[2]), shifts(words, field_mask, at_z, table, e.shift_of, small));
     const __m512d r2 = _mm512_fmadd_pd(dx, dx, _mm512_fmadd_pd(dy, dy, _mm512_mul_pd(dz, dz)));
     const __mmask8 valid = _mm512_cmplt_epi64_mask(lane, _mm512_set1_epi64(ke - q));
     const __mmask8 inside = valid & _mm512_cmp_pd_mask(r2, vrc2, _CMP_LE_OQ) & _mm512_cmp_pd_mask(r[7], zero, _CMP_NEQ_OQ);

@@ -36,8 +36,10 @@ refuse flip_particles "is corrupted: CRC-32" "flip 200"
 refuse flip_crc "is corrupted: CRC-32" "flip $((size - 2))"
 refuse truncated "is truncated" "head -c $((size / 3)) checkpoint.bin > t && mv t checkpoint.bin"
 refuse empty "is not a sonodem checkpoint" ": > checkpoint.bin"
-refuse foreign_version "format version 3; this sonodem reads version 2" \
-  "python3 -c \"f=open('checkpoint.bin','r+b'); f.seek(12); f.write((3).to_bytes(4,'little'))\""
+refuse foreign_version "format version 4; this sonodem reads version 3" \
+  "python3 -c \"f=open('checkpoint.bin','r+b'); f.seek(12); f.write((4).to_bytes(4,'little'))\""
+refuse version_2 "format version 2; this sonodem reads version 3" \
+  "python3 -c \"f=open('checkpoint.bin','r+b'); f.seek(12); f.write((2).to_bytes(4,'little'))\""
 refuse version_1 "format version 1 (before checksums)" \
   "python3 -c \"f=open('checkpoint.bin','r+b'); f.seek(12); f.write(b'-01\\\\0')\""
 refuse other_case "belongs to another case" "sed -i 's/^seed = 1$/seed = 2/' case.toml"

@@ -62,8 +62,8 @@ TEST(PartitionedVerlet, RanksTogetherBuildExactlyTheRowsOfOneProcess) {
       ++rows_seen;
       ASSERT_EQ(mine.end(i) - mine.begin(i), all.end(i) - all.begin(i));
       for (std::uint32_t k = 0; k < mine.end(i) - mine.begin(i); ++k) {
-        EXPECT_EQ(mine.partners()[mine.begin(i) + k], all.partners()[all.begin(i) + k]);
-        EXPECT_EQ(mine.shift_x()[mine.begin(i) + k], all.shift_x()[all.begin(i) + k]);
+        EXPECT_EQ(mine.partner(mine.begin(i) + k), all.partner(all.begin(i) + k));
+        EXPECT_EQ(mine.image(mine.begin(i) + k), all.image(all.begin(i) + k));
       }
     }
     for (const ContactPair& c : s.contacts_list()) EXPECT_EQ(s.owners()[c.i], r);

@@ -213,10 +213,11 @@ TEST(ViscousRadiationKernel, RowKernelMatchesTheExactFormPairByPair) {
   }
   std::vector<double> dre, dim;
   for (const cd& z : d) { dre.push_back(z.real()); dim.push_back(z.imag()); }
-  std::vector<std::uint32_t> partner(n + 8);
-  for (int k = 0; k < n + 8; ++k) partner[k] = static_cast<std::uint32_t>(1 + k % n);
-  const std::vector<double> zero(n + 8, 0.0);
-  const ViscousRowData data{partner.data(), zero.data(), zero.data(), zero.data(), p.x.data(), p.y.data(), p.z.data(),
+  NeighbourList row;  // one row: partners 1 .. n at zero shift
+  for (int k = 0; k < n; ++k) row.add(static_cast<std::uint32_t>(1 + k), 0, 0, 0);
+  row.close_row();
+  row.finish();
+  const ViscousRowData data{row.packed(), p.x.data(), p.y.data(), p.z.data(),
                             dre.data(), dim.data(), 1.0, delta, viscous_kernel_near_m(delta), v.medium.k_acoustic,
                             3.0 / (8.0 * kPi * kOmega * kOmega * air().density)};
   double worst = 0.0;
