@@ -143,11 +143,16 @@ std::int64_t AveragedIntegrator::advance(Simulation& sim, std::int64_t max_ticks
   const int periods = static_cast<int>(std::clamp<std::int64_t>(std::min(next_periods_, max_ticks), 1, params_.max_periods));
   // The list is checked at whole periods; the relative oscillation can carry pairs farther.
   look_up_states(sim.particles());
-  double top1 = 0.0, top2 = 0.0;
+  // Two bounds of a pair's relative oscillation, the sum of the two largest excursions about the
+  // gas path or about half of it (periodic_state.hpp): the smaller one.
+  double top[2][2] = {{0.0, 0.0}, {0.0, 0.0}};
   for (const PeriodicState* s : state_of_) {
-    if (s->excursion > top1) { top2 = top1; top1 = s->excursion; } else if (s->excursion > top2) { top2 = s->excursion; }
+    for (int b = 0; b < 2; ++b) {
+      const double e = b == 0 ? s->excursion : s->half_gas_excursion;
+      if (e > top[b][0]) { top[b][1] = top[b][0]; top[b][0] = e; } else if (e > top[b][1]) { top[b][1] = e; }
+    }
   }
-  sim.neighbour_strategy().set_motion_margin(top1 + top2);
+  sim.neighbour_strategy().set_motion_margin(std::min(top[0][0] + top[0][1], top[1][0] + top[1][1]));
   sim.update_neighbours();  // may reorder the particles
   look_up_states(sim.particles());
   sim.capture_step_start();

@@ -136,8 +136,9 @@ PeriodicState PeriodicStates::compute(double radius, double density) const {
     const double t = (2.0 * kPi / omega) * k / 256.0, x = omega * t;
     double xx, xz;
     s.displacement(t, xx, xz);
-    xx -= (ga * std::sin(x) + gb * (1.0 - std::cos(x))) / omega;
-    s.excursion = std::max(s.excursion, std::hypot(xx, xz));
+    const double gas = (ga * std::sin(x) + gb * (1.0 - std::cos(x))) / omega;
+    s.excursion = std::max(s.excursion, std::hypot(xx - gas, xz));
+    s.half_gas_excursion = std::max(s.half_gas_excursion, std::hypot(xx - 0.5 * gas, xz));
   }
   return s;
 }

@@ -26,6 +26,11 @@ struct PeriodicState {
   double lab_shift_a1 = 0.0, lab_shift_b1 = 0.0;  // q_p u_ac added to v_int_x for the lab velocity
   double omega = 0.0;                              // [rad/s]
   double excursion = 0.0;  // max over t of |xi(t) - xi_gas(t)| [m]: oscillation relative to the gas
+  // max over t of |xi(t) - xi_gas(t) / 2| [m]: relative to half the gas path. For Stokes drag it is
+  // the gas displacement amplitude A = U0/omega for every size (the relative paths lie on one
+  // circle), so that two particles bound a pair's relative oscillation by 2A where the excursions
+  // of two large ones give up to 4A: the neighbour-list margin takes the smaller bound (issue 8).
+  double half_gas_excursion = 0.0;
   int harmonics() const { return static_cast<int>(cx.size() - 1) / 2; }
 
   // Integrated velocity at time t (modulo the period) [m/s].

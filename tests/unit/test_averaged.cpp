@@ -73,6 +73,34 @@ TEST(PeriodicState, OseenStateIsPeriodicUnderTheResolvedScheme) {
   EXPECT_NEAR(xz, 0.0, 1e-12);
 }
 
+TEST(PeriodicState, ExcursionBoundsHoldForEveryPairOfSizes) {
+  // The neighbour-list margin of the averaged scheme: for every pair of sizes the relative
+  // oscillation stays within the summed excursions about the gas path and about half of it, and
+  // the second bound is the much smaller one for the largest particles (145 dB fly ash, Oseen).
+  const PhysicsSet ps = with_gravity(bare_physics(1400.0, 1.218, DragLaw::oseen));
+  PeriodicStates states(ps);
+  std::vector<const PeriodicState*> s;
+  for (double r : {0.3e-6, 0.8e-6, 1.5e-6, 2.5e-6, 4e-6, 6e-6}) s.push_back(&states.get(r, 2236.66));
+  const double period = 1.0 / 1400.0;
+  for (std::size_t i = 0; i < s.size(); ++i)
+    for (std::size_t j = 0; j < s.size(); ++j)
+      for (int k = 0; k < 1000; ++k) {  // off the 256 points the bounds were sampled at
+        const double t = period * (k + 0.37) / 1000.0;
+        double xi, zi, xj, zj;
+        s[i]->displacement(t, xi, zi);
+        s[j]->displacement(t, xj, zj);
+        const double rel = std::hypot(xi - xj, zi - zj);
+        EXPECT_LE(rel, (s[i]->excursion + s[j]->excursion) * (1.0 + 1e-3));
+        EXPECT_LE(rel, (s[i]->half_gas_excursion + s[j]->half_gas_excursion) * (1.0 + 1e-3));
+      }
+  // Every size within about the gas displacement amplitude A of half the gas path (the Stokes
+  // circle), while the largest particles swing by up to 2A about the gas path itself.
+  const double gas_amplitude = 1.218 / (2.0 * kPi * 1400.0);  // U0/omega [m]
+  for (const PeriodicState* x : s) EXPECT_LT(x->half_gas_excursion, 1.05 * gas_amplitude);
+  EXPECT_GT(s[5]->excursion, 1.9 * gas_amplitude);
+  EXPECT_LT(s[4]->half_gas_excursion + s[5]->half_gas_excursion, 0.55 * (s[4]->excursion + s[5]->excursion));
+}
+
 TEST(Averaged, LoneParticleDriftsWithTheSettlingOfItsState) {
   CaseDef def = load_case(kPairs, {"integrator.scheme=averaged", "pair.separation=0.01", "wake.enabled=false",
                                    "drag.law=stokes", "run.t_end=0.02"});
