@@ -1,9 +1,11 @@
 // One row of the scaling table: a fly-ash volume of N particles at N0 with cutoff a R_pm, stepped
 // for a fixed number of steps after its first neighbour build; prints a CSV row with
-// particle-steps per second, wake pair evaluations per second and the phase times.
+// particle-steps per second, wake pair evaluations per second and the phase times; on stderr the
+// peak resident set and the neighbour list's size (bench/memory.sh reads them).
 // Usage: volume_scaling CASE.toml N STEPS [key=value ...]
 #include <fmt/format.h>
 #include <omp.h>
+#include <sys/resource.h>
 
 #include <chrono>
 #include <cstdlib>
@@ -47,6 +49,12 @@ int main(int argc, char** argv) {
                t[PhaseTimes::forces] - before.seconds[PhaseTimes::forces],
                t[PhaseTimes::neighbours] - before.seconds[PhaseTimes::neighbours],
                t[PhaseTimes::contacts] - before.seconds[PhaseTimes::contacts], setup);
+    rusage usage{};
+    getrusage(RUSAGE_SELF, &usage);
+    const auto n = static_cast<double>(std::max<std::size_t>(1, sim.particles().size()));
+    fmt::print(stderr, "peak_rss_kib={} list_entries_per_particle={:.1f} list_bytes_per_particle={:.1f}\n",
+               usage.ru_maxrss, static_cast<double>(sim.neighbour_list().entries()) / n,
+               static_cast<double>(sim.neighbour_list().bytes()) / n);
   } catch (const std::exception& e) {
     fmt::print(stderr, "volume_scaling: {}\n", e.what());
     return 2;
