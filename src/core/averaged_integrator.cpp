@@ -10,11 +10,30 @@
 namespace sonodem {
 
 namespace {
-// Per (particle, phase point): wake w (3), pair force F (3) [N], lone slip s0 (x, z), lone drag
-// drive g0 = target u_ac - v_lone (x, z) [m/s], lone drag coefficient C0 [N s/m].
-constexpr std::size_t kPerPhase = 11;
+// Per (particle, phase point): wake w (3) [m/s], pair force F (3) [N]. The lone particle's values
+// there follow from its size alone and are recomputed (lone_at) rather than stored: 6 doubles per
+// phase point instead of 11 (issue 8, memory).
+constexpr std::size_t kPerPhase = 6;
 constexpr std::size_t kParallelThreshold = 256;
 constexpr char kStateTag[8] = "AVG-01";  // the integrator's block in a checkpoint
+
+// The lone particle at phase point tq: slip s0 (x, z), drag drive g0 = target u_ac - v_lone (x, z)
+// [m/s], drag coefficient C0 [N s/m]; slip_u = (1 - q_f) u_ac and drive_u = target u_ac [m/s] come
+// rounded (as when the step stored these per phase point: no fused multiply-add here).
+struct Lone {
+  double s0x, s0z, g0x, g0z, c0;
+};
+Lone lone_at(const PeriodicState& s, double radius, double tq, double slip_u, double drive_u, const Drag& drag) {
+  double vx, vz;
+  s.velocity(tq, vx, vz);
+  Lone l{slip_u - vx, -vz, drive_u - vx, -vz, 0.0};
+  l.c0 = drag.coefficient(radius, std::hypot(l.s0x, l.s0z));
+  return l;
+}
+
+double phase_time(std::size_t q, std::size_t nq, double period) {  // [s] after the period start
+  return (static_cast<double>(q) + 0.5) * period / static_cast<double>(nq);
+}
 }  // namespace
 
 AveragedIntegrator::AveragedIntegrator(const AveragedParams& params, const PhysicsSet& physics)
@@ -41,13 +60,13 @@ void AveragedIntegrator::evaluate_phases(Simulation& sim, int periods) {
   const PhysicsSet& ps = sim.physics();
   const std::size_t n = p.size(), nq = static_cast<std::size_t>(params_.phase_points);
   const double period = sim.dt(), t0 = sim.time();
-  const double qf = ps.entrainment.frame_factor(), target = ps.entrainment.target_factor();
+  const double qf = ps.entrainment.frame_factor();
   phase_ = p;
   slip_x_.resize(n); slip_y_.resize(n); slip_z_.resize(n);
   per_phase_.resize(n * nq * kPerPhase);
   EffectSums sums;
   for (std::size_t q = 0; q < nq; ++q) {
-    const double tq = (static_cast<double>(q) + 0.5) * period / static_cast<double>(nq);
+    const double tq = phase_time(q, nq, period);
     const double drift_t = tq + 0.5 * (periods - 1) * period;  // time of the middle period's phase point
     const double u = ps.field.velocity(t0 + tq);
     for (std::size_t i = 0; i < n; ++i) {
@@ -63,10 +82,6 @@ void AveragedIntegrator::evaluate_phases(Simulation& sim, int periods) {
       slip_x_[i] = (1.0 - qf) * u - phase_.vx[i];
       slip_y_[i] = -phase_.vy[i];
       slip_z_[i] = -phase_.vz[i];
-      double* r = &per_phase_[(i * nq + q) * kPerPhase];
-      r[6] = (1.0 - qf) * u - vx; r[7] = -vz;  // lone slip s0
-      r[8] = target * u - vx;     r[9] = -vz;  // lone drive g0
-      r[10] = ps.drag.coefficient(p.radius[i], std::hypot(r[6], r[7]));
     }
     sums.reset(n);
     const EffectContext ctx{phase_, sim.neighbour_list(), sim.box(), ps.gas, ps.drag, ps.field, t0 + tq, u,
@@ -90,21 +105,31 @@ void AveragedIntegrator::integrate(Simulation& sim, int periods) {
   const Drag& drag = sim.physics().drag;
   const std::size_t n = p.size(), nq = static_cast<std::size_t>(params_.phase_points);
   const double period = sim.dt(), h = period / static_cast<double>(nq);
+  const PhysicsSet& ps = sim.physics();
+  const double qf = ps.entrainment.frame_factor(), target = ps.entrainment.target_factor();
+  std::vector<double> slip_u(nq), drive_u(nq);  // (1 - q_f) u_ac and target u_ac at the phase points [m/s]
+  for (std::size_t q = 0; q < nq; ++q) {
+    const double u = ps.field.velocity(sim.time() + phase_time(q, nq, period));
+    slip_u[q] = (1.0 - qf) * u;
+    drive_u[q] = target * u;
+  }
   path_.assign(n * nq * 3, 0.0);
   path_max_.assign(n, 0.0);
-  auto one = [&](std::size_t i) {
+  auto one = [&](std::size_t i, std::vector<Lone>& lone) {
     const PeriodicState& s = *state_of_[i];
     const double radius = p.radius[i], inv_mass = 1.0 / p.mass(i);
+    for (std::size_t q = 0; q < nq; ++q) lone[q] = lone_at(s, radius, phase_time(q, nq, period), slip_u[q], drive_u[q], drag);
     double dvx = dvx_[i], dvy = dvy_[i], dvz = dvz_[i], ox = 0.0, oy = 0.0, oz = 0.0;
     for (int m = 0; m < periods; ++m) {
       const double px0 = ox, py0 = oy, pz0 = oz;  // displacement at the period start
       for (std::size_t q = 0; q < nq; ++q) {
         const double* r = &per_phase_[(i * nq + q) * kPerPhase];
-        const double sx = r[6] + r[0] - dvx, sy = r[1] - dvy, sz = r[7] + r[2] - dvz;
+        const Lone& l = lone[q];
+        const double sx = l.s0x + r[0] - dvx, sy = r[1] - dvy, sz = l.s0z + r[2] - dvz;
         const double c = drag.coefficient(radius, std::sqrt(sx * sx + sy * sy + sz * sz));
-        const double b = c * inv_mass, ratio = 1.0 - r[10] / c;  // beta [1/s]; Oseen part of the response
+        const double b = c * inv_mass, ratio = 1.0 - l.c0 / c;  // beta [1/s]; Oseen part of the response
         // dv relaxes at rate beta toward w + (1 - C0/C) g0 + F/C (docs/averaged.md 3).
-        const double vix = r[0] + ratio * r[8] + r[3] / c, viy = r[1] + r[4] / c, viz = r[2] + ratio * r[9] + r[5] / c;
+        const double vix = r[0] + ratio * l.g0x + r[3] / c, viy = r[1] + r[4] / c, viz = r[2] + ratio * l.g0z + r[5] / c;
         const double one_minus_e = -std::expm1(-b * h), lag = one_minus_e / b;
         ox += vix * h + (dvx - vix) * lag; oy += viy * h + (dvy - viy) * lag; oz += viz * h + (dvz - viz) * lag;
         dvx = vix + (dvx - vix) * (1.0 - one_minus_e);
@@ -132,10 +157,15 @@ void AveragedIntegrator::integrate(Simulation& sim, int periods) {
     p.vx[i] = vx0 + dvx; p.vy[i] = dvy; p.vz[i] = vz0 + dvz;
   };
   if (n >= kParallelThreshold) {
-#pragma omp parallel for schedule(static)
-    for (std::size_t i = 0; i < n; ++i) one(i);
+#pragma omp parallel
+    {
+      std::vector<Lone> lone(nq);
+#pragma omp for schedule(static)
+      for (std::size_t i = 0; i < n; ++i) one(i, lone);
+    }
   } else {
-    for (std::size_t i = 0; i < n; ++i) one(i);
+    std::vector<Lone> lone(nq);
+    for (std::size_t i = 0; i < n; ++i) one(i, lone);
   }
 }
 
