@@ -15,9 +15,10 @@ struct VolumeGeometry {
 VolumeGeometry volume_geometry(const CaseDef& def);
 
 // Refuses a neighbour search wider than kMaxSearchEdges box edges or a neighbour list of more
-// than kMaxNeighbourEntries entries (28 bytes each), naming the keys that set them.
+// than kMaxNeighbourEntries entries (4 bytes each, 4 GB; the row starts are 32-bit offsets),
+// naming the keys that set them.
 inline constexpr double kMaxSearchEdges = 20.0;
-inline constexpr double kMaxNeighbourEntries = 3e7;
+inline constexpr double kMaxNeighbourEntries = 1e9;
 void check_volume_geometry(const CaseDef& def, const VolumeGeometry& geo);
 
 // Lognormal radii and uniform non-overlapping positions from run.seed, each particle on the

@@ -76,7 +76,7 @@ TEST(InputLimits, VolumeNeighbourSearch) {
   // 1 Hz: the automatic skin 0.4 U0/omega is 78 box edges (the run used to exhaust memory).
   const CaseDef wide = load_case(kVolume, {"acoustic.frequency=1", "run.t_end=2"});
   EXPECT_HAS(error_of([&] { make_volume_simulation(wide); }), "is 78.11 box edges");
-  const CaseDef dense = load_case(kVolume, {"volume.count=200000", "run.t_end=0.01"});
+  const CaseDef dense = load_case(kVolume, {"volume.count=5000000", "run.t_end=0.01"});
   EXPECT_HAS(error_of([&] { check_volume_geometry(dense, volume_geometry(dense)); }), "the neighbour list would hold");
 }
 
