@@ -52,7 +52,7 @@ int main(int argc, char** argv) {
     rusage usage{};
     getrusage(RUSAGE_SELF, &usage);
     const auto n = static_cast<double>(std::max<std::size_t>(1, sim.particles().size()));
-    fmt::print(stderr, "peak_rss_kib={} list_entries_per_particle={:.1f} list_bytes_per_particle={:.1f}\n",
+    fmt::print(stderr, "peak_rss_kib={} list_entries_per_particle={:.1f} list_capacity_bytes_per_particle={:.1f}\n",
                usage.ru_maxrss, static_cast<double>(sim.neighbour_list().entries()) / n,
                static_cast<double>(sim.neighbour_list().bytes()) / n);
   } catch (const std::exception& e) {

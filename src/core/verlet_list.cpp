@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <numeric>
 
 #include "core/serialize.hpp"
@@ -131,7 +132,8 @@ void VerletCellStrategy::build(Particles& p, const Box& box, NeighbourList& list
   blocks_.resize(static_cast<std::size_t>(threads));
   block_contacts_.resize(static_cast<std::size_t>(threads));
   list.clear(L, g.max_image, n);  // throws here, not in the threads, when it cannot pack them
-  const double expected = static_cast<double>(n) * static_cast<double>(n) / (L * L * L) * 4.18879 * wake_r * wake_r * wake_r;
+  const double expected = static_cast<double>(n) * static_cast<double>(n) / (L * L * L) * (4.0 / 3.0) * std::numbers::pi *
+                          wake_r * wake_r * wake_r;  // entries of a uniform sample
   list.reserve(static_cast<std::size_t>(std::min(1.5 * expected, 0.5 * static_cast<double>(UINT32_MAX))));
   contacts_.clear();
   for (std::size_t c0 = 0; c0 < n; c0 += kRows * static_cast<std::size_t>(threads)) {
