@@ -10,11 +10,30 @@
 namespace sonodem {
 
 namespace {
-// Per (particle, phase point): wake w (3), pair force F (3) [N], lone slip s0 (x, z), lone drag
-// drive g0 = target u_ac - v_lone (x, z) [m/s], lone drag coefficient C0 [N s/m].
-constexpr std::size_t kPerPhase = 11;
+// Per (particle, phase point): wake w (3) [m/s], pair force F (3) [N]. The lone particle's values
+// there follow from its size alone and are recomputed (lone_at) rather than stored: 6 doubles per
+// phase point instead of 11 (issue 8, memory).
+constexpr std::size_t kPerPhase = 6;
 constexpr std::size_t kParallelThreshold = 256;
 constexpr char kStateTag[8] = "AVG-01";  // the integrator's block in a checkpoint
+
+// The lone particle at phase point tq: slip s0 (x, z), drag drive g0 = target u_ac - v_lone (x, z)
+// [m/s], drag coefficient C0 [N s/m]; slip_u = (1 - q_f) u_ac and drive_u = target u_ac [m/s] come
+// rounded (as when the step stored these per phase point: no fused multiply-add here).
+struct Lone {
+  double s0x, s0z, g0x, g0z, c0;
+};
+Lone lone_at(const PeriodicState& s, double radius, double tq, double slip_u, double drive_u, const Drag& drag) {
+  double vx, vz;
+  s.velocity(tq, vx, vz);
+  Lone l{slip_u - vx, -vz, drive_u - vx, -vz, 0.0};
+  l.c0 = drag.coefficient(radius, std::hypot(l.s0x, l.s0z));
+  return l;
+}
+
+double phase_time(std::size_t q, std::size_t nq, double period) {  // [s] after the period start
+  return (static_cast<double>(q) + 0.5) * period / static_cast<double>(nq);
+}
 }  // namespace
 
 AveragedIntegrator::AveragedIntegrator(const AveragedParams& params, const PhysicsSet& physics)
@@ -42,13 +61,13 @@ void AveragedIntegrator::evaluate_phases(Simulation& sim, int periods, bool on_p
   const PhysicsSet& ps = sim.physics();
   const std::size_t n = p.size(), nq = static_cast<std::size_t>(params_.phase_points);
   const double period = sim.dt(), t0 = sim.time();
-  const double qf = ps.entrainment.frame_factor(), target = ps.entrainment.target_factor();
+  const double qf = ps.entrainment.frame_factor();
   phase_ = p;
   slip_x_.resize(n); slip_y_.resize(n); slip_z_.resize(n);
   per_phase_.resize(n * nq * kPerPhase);
   EffectSums sums;
   for (std::size_t q = 0; q < nq; ++q) {
-    const double tq = (static_cast<double>(q) + 0.5) * period / static_cast<double>(nq);
+    const double tq = phase_time(q, nq, period);
     const double drift_t = tq + 0.5 * (periods - 1) * period;  // time of the middle period's phase point
     const double u = ps.field.velocity(t0 + tq);
     for (std::size_t i = 0; i < n; ++i) {
@@ -70,10 +89,6 @@ void AveragedIntegrator::evaluate_phases(Simulation& sim, int periods, bool on_p
       slip_x_[i] = (1.0 - qf) * u - phase_.vx[i];
       slip_y_[i] = -phase_.vy[i];
       slip_z_[i] = -phase_.vz[i];
-      double* r = &per_phase_[(i * nq + q) * kPerPhase];
-      r[6] = (1.0 - qf) * u - vx; r[7] = -vz;  // lone slip s0
-      r[8] = target * u - vx;     r[9] = -vz;  // lone drive g0
-      r[10] = ps.drag.coefficient(p.radius[i], std::hypot(r[6], r[7]));
     }
     sums.reset(n);
     const EffectContext ctx{phase_, sim.neighbour_list(), sim.box(), ps.gas, ps.drag, ps.field, t0 + tq, u,
@@ -97,6 +112,14 @@ void AveragedIntegrator::integrate(Simulation& sim, int periods, bool commit) {
   const Drag& drag = sim.physics().drag;
   const std::size_t n = p.size(), nq = static_cast<std::size_t>(params_.phase_points);
   const double period = sim.dt(), h = period / static_cast<double>(nq);
+  const PhysicsSet& ps = sim.physics();
+  const double qf = ps.entrainment.frame_factor(), target = ps.entrainment.target_factor();
+  std::vector<double> slip_u(nq), drive_u(nq);  // (1 - q_f) u_ac and target u_ac at the phase points [m/s]
+  for (std::size_t q = 0; q < nq; ++q) {
+    const double u = ps.field.velocity(sim.time() + phase_time(q, nq, period));
+    slip_u[q] = (1.0 - qf) * u;
+    drive_u[q] = target * u;
+  }
   if (commit) {
     path_.assign(n * nq * 3, 0.0);
     path_max_.assign(n, 0.0);
@@ -107,20 +130,22 @@ void AveragedIntegrator::integrate(Simulation& sim, int periods, bool commit) {
   // corrector evaluates the effects.
   const int mid_lo = (periods - 1) / 2, mid_hi = periods / 2;
   const double mid_weight = mid_lo == mid_hi ? 1.0 : 0.5;
-  auto one = [&](std::size_t i) {
+  auto one = [&](std::size_t i, std::vector<Lone>& lone) {
     const PeriodicState& s = *state_of_[i];
     const double radius = p.radius[i], inv_mass = 1.0 / p.mass(i);
+    for (std::size_t q = 0; q < nq; ++q) lone[q] = lone_at(s, radius, phase_time(q, nq, period), slip_u[q], drive_u[q], drag);
     double dvx = dvx_[i], dvy = dvy_[i], dvz = dvz_[i], ox = 0.0, oy = 0.0, oz = 0.0;
     const int last = commit ? periods : mid_hi + 1;  // a prediction needs only the middle period
     for (int m = 0; m < last; ++m) {
       const double px0 = ox, py0 = oy, pz0 = oz;  // displacement at the period start
       for (std::size_t q = 0; q < nq; ++q) {
         const double* r = &per_phase_[(i * nq + q) * kPerPhase];
-        const double sx = r[6] + r[0] - dvx, sy = r[1] - dvy, sz = r[7] + r[2] - dvz;
+        const Lone& l = lone[q];
+        const double sx = l.s0x + r[0] - dvx, sy = r[1] - dvy, sz = l.s0z + r[2] - dvz;
         const double c = drag.coefficient(radius, std::sqrt(sx * sx + sy * sy + sz * sz));
-        const double b = c * inv_mass, ratio = 1.0 - r[10] / c;  // beta [1/s]; Oseen part of the response
+        const double b = c * inv_mass, ratio = 1.0 - l.c0 / c;  // beta [1/s]; Oseen part of the response
         // dv relaxes at rate beta toward w + (1 - C0/C) g0 + F/C (docs/averaged.md 3).
-        const double vix = r[0] + ratio * r[8] + r[3] / c, viy = r[1] + r[4] / c, viz = r[2] + ratio * r[9] + r[5] / c;
+        const double vix = r[0] + ratio * l.g0x + r[3] / c, viy = r[1] + r[4] / c, viz = r[2] + ratio * l.g0z + r[5] / c;
         const double one_minus_e = -std::expm1(-b * h), lag = one_minus_e / b;
         if (!commit && (m == mid_lo || m == mid_hi)) {
           // The path at the phase point, the sub-step's midpoint, exactly as below over h / 2.
@@ -160,10 +185,15 @@ void AveragedIntegrator::integrate(Simulation& sim, int periods, bool commit) {
     p.vx[i] = vx0 + dvx; p.vy[i] = dvy; p.vz[i] = vz0 + dvz;
   };
   if (n >= kParallelThreshold) {
-#pragma omp parallel for schedule(static)
-    for (std::size_t i = 0; i < n; ++i) one(i);
+#pragma omp parallel
+    {
+      std::vector<Lone> lone(nq);
+#pragma omp for schedule(static)
+      for (std::size_t i = 0; i < n; ++i) one(i, lone);
+    }
   } else {
-    for (std::size_t i = 0; i < n; ++i) one(i);
+    std::vector<Lone> lone(nq);
+    for (std::size_t i = 0; i < n; ++i) one(i, lone);
   }
 }
 
@@ -171,11 +201,16 @@ std::int64_t AveragedIntegrator::advance(Simulation& sim, std::int64_t max_ticks
   const int periods = static_cast<int>(std::clamp<std::int64_t>(std::min(next_periods_, max_ticks), 1, params_.max_periods));
   // The list is checked at whole periods; the relative oscillation can carry pairs farther.
   look_up_states(sim.particles());
-  double top1 = 0.0, top2 = 0.0;
+  // Two bounds of a pair's relative oscillation, the sum of the two largest excursions about the
+  // gas path or about half of it (periodic_state.hpp): the smaller one.
+  double top[2][2] = {{0.0, 0.0}, {0.0, 0.0}};
   for (const PeriodicState* s : state_of_) {
-    if (s->excursion > top1) { top2 = top1; top1 = s->excursion; } else if (s->excursion > top2) { top2 = s->excursion; }
+    for (int b = 0; b < 2; ++b) {
+      const double e = b == 0 ? s->excursion : s->half_gas_excursion;
+      if (e > top[b][0]) { top[b][1] = top[b][0]; top[b][0] = e; } else if (e > top[b][1]) { top[b][1] = e; }
+    }
   }
-  sim.neighbour_strategy().set_motion_margin(top1 + top2);
+  sim.neighbour_strategy().set_motion_margin(std::min(top[0][0] + top[0][1], top[1][0] + top[1][1]));
   sim.update_neighbours();  // may reorder the particles
   look_up_states(sim.particles());
   sim.capture_step_start();

@@ -138,7 +138,7 @@ void StreamingWake::accumulate(const EffectContext& ctx, EffectSums& sums) const
   const double rc2 = params_.cutoff_m * params_.cutoff_m;
   const bool first = params_.first_order, rows_kernel = table.even_modes() == kRowModes;
   const NeighbourList& nl = ctx.neighbours;
-  const StreamingRowData d{nl.partners(), nl.shift_x(), nl.shift_y(), nl.shift_z(), aligned_records(), pool_.data(), table.eta_points(), table.eta_min(), 1.0 / table.eta_step(), table.eta_step(),
+  const StreamingRowData d{nl.packed(), aligned_records(), pool_.data(), table.eta_points(), table.eta_min(), 1.0 / table.eta_step(), table.eta_step(),
                            first ? &FirstOrderTable::instance() : nullptr, inv_delta, rc2};
   std::uint64_t count = 0;
 #pragma omp parallel for schedule(dynamic, 16) reduction(+ : count) if (p.size() > 256)

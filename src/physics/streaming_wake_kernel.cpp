@@ -151,15 +151,22 @@ std::uint64_t streaming_row(const StreamingRowData& d, double xi, double yi, dou
   const __m512i lane = _mm512_set_epi64(7, 6, 5, 4, 3, 2, 1, 0), end = _mm512_set1_epi64(ke);
   __m512d wx = zero, wy = zero, wz = zero;
   std::uint64_t count = 0;
+  const PackedEntries& pe = d.entries;
+  const __m512d table = _mm512_loadu_pd(pe.shift_of);
+  const bool small = pe.image_bits <= 3;
+  const __m512i field_mask = _mm512_set1_epi64(pe.field_mask);
+  const __m128i at_x = _mm_cvtsi32_si128(pe.image_shift), at_y = _mm_cvtsi32_si128(pe.image_shift + pe.image_bits),
+                at_z = _mm_cvtsi32_si128(pe.image_shift + 2 * pe.image_bits);
   alignas(64) std::int64_t at[8];
   for (std::int64_t q = kb; q < ke; q += 8) {
-    // The eight sources' records (StreamingRowData::record), one field per vector.
+    // The eight sources' records (StreamingRowData::records), one field per vector.
     __m512d src[8];
-    for (int l = 0; l < 8; ++l) src[l] = _mm512_load_pd(d.records + 8 * static_cast<std::size_t>(d.partner[q + l]));
+    for (int l = 0; l < 8; ++l) src[l] = _mm512_load_pd(d.records + 8 * static_cast<std::size_t>(pe.word[q + l] & pe.index_mask));
     transpose8(src);
-    const __m512d dx = _mm512_sub_pd(_mm512_sub_pd(c(xi), src[0]), _mm512_loadu_pd(d.sx + q));
-    const __m512d dy = _mm512_sub_pd(_mm512_sub_pd(c(yi), src[1]), _mm512_loadu_pd(d.sy + q));
-    const __m512d dz = _mm512_sub_pd(_mm512_sub_pd(c(zi), src[2]), _mm512_loadu_pd(d.sz + q));
+    const __m512i words = _mm512_cvtepu32_epi64(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(pe.word + q)));
+    const __m512d dx = _mm512_sub_pd(_mm512_sub_pd(c(xi), src[0]), shifts(words, field_mask, at_x, table, pe.shift_of, small));
+    const __m512d dy = _mm512_sub_pd(_mm512_sub_pd(c(yi), src[1]), shifts(words, field_mask, at_y, table, pe.shift_of, small));
+    const __m512d dz = _mm512_sub_pd(_mm512_sub_pd(c(zi), src[2]), shifts(words, field_mask, at_z, table, pe.shift_of, small));
     __m512d r2 = _mm512_fmadd_pd(dx, dx, _mm512_fmadd_pd(dy, dy, _mm512_mul_pd(dz, dz)));
     const __mmask8 inside = _mm512_cmp_epi64_mask(_mm512_add_epi64(_mm512_set1_epi64(q), lane), end, _MM_CMPINT_LT) &
                             _mm512_cmp_pd_mask(r2, rc2, _CMP_LE_OQ) & _mm512_cmp_pd_mask(r2, zero, _CMP_GT_OQ);
@@ -241,8 +248,10 @@ std::uint64_t streaming_row(const StreamingRowData& d, double xi, double yi, dou
 std::uint64_t streaming_row(const StreamingRowData& d, double xi, double yi, double zi, std::int64_t kb, std::int64_t ke,
                             double* w) {
   static_assert(kRowModes == 4, "the explicit Legendre polynomials below are for n = 2, 4, 6, 8");
-  const std::uint32_t* __restrict partner = d.partner;
-  const double *__restrict sx = d.sx, *__restrict sy = d.sy, *__restrict sz = d.sz;
+  const PackedEntries& pe = d.entries;
+  const std::uint32_t* __restrict word = pe.word;
+  const double* __restrict shift_of = pe.shift_of;
+  const int bx = pe.image_shift, by = bx + pe.image_bits, bz = by + pe.image_bits;
   const double* __restrict rec = d.records;
   const double* __restrict pool = d.pool;
   const FirstOrderTable& first = d.first != nullptr ? *d.first : FirstOrderTable::instance();
@@ -258,9 +267,11 @@ std::uint64_t streaming_row(const StreamingRowData& d, double xi, double yi, dou
   const std::int64_t kv = kb + (ke - kb + lanes - 1) / lanes * lanes;
 #pragma omp simd reduction(+ : wx, wy, wz, count) simdlen(8)
   for (std::int64_t q = kb; q < kv; ++q) {
-    const std::uint32_t j = partner[q];
+    const std::uint32_t wq = word[q], j = wq & pe.index_mask;
     const double* src = rec + 8 * static_cast<std::size_t>(j);
-    const double dx = xi - src[0] - sx[q], dy = yi - src[1] - sy[q], dz = zi - src[2] - sz[q];
+    const double dx = xi - src[0] - shift_of[(wq >> bx) & pe.field_mask];
+    const double dy = yi - src[1] - shift_of[(wq >> by) & pe.field_mask];
+    const double dz = zi - src[2] - shift_of[(wq >> bz) & pe.field_mask];
     const double r2_raw = dx * dx + dy * dy + dz * dz;
     const bool inside = (q < ke) & (r2_raw <= rc2) & (r2_raw > 0.0);
     const double r2 = inside ? r2_raw : 1.0;

@@ -18,6 +18,7 @@
 #include <map>
 #include <vector>
 
+#include "core/neighbours.hpp"
 #include "core/vec3.hpp"
 #include "streaming/streaming_table.hpp"
 
@@ -73,8 +74,7 @@ namespace sonodem {
 // NeighbourList::kPadding entries past ke (masked off).
 inline constexpr int kRowModes = 4;
 struct StreamingRowData {
-  const std::uint32_t* partner = nullptr;
-  const double *sx = nullptr, *sy = nullptr, *sz = nullptr;  // image shift per entry [m]
+  PackedEntries entries{};  // the list's entries: partner index and periodic image
   // Per source j, 64-byte aligned: x, y, z [m], its class's offset in pool (a zero class for
   // W = 0), W Re, Re alpha, Re beta, Im beta [m/s].
   const double* records = nullptr;

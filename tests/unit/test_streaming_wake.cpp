@@ -186,21 +186,26 @@ TEST(StreamingKernel, RowKernelMatchesPairForm) {
   std::vector<double> pool(rows.data.size(), 0.0);  // the zero class first, as the effect lays it out
   pool.insert(pool.end(), rows.data.begin(), rows.data.end());
   const std::size_t n = 37;
-  std::vector<double> zero(n + 8, 0.0), x(n), y(n), z(n);
+  std::vector<double> x(n), y(n), z(n);
+  // Packed entries (core/neighbours.hpp): index in the low 24 bits, 2 bits of image per axis with
+  // a bias of 1, so that field 1 is the zero shift.
+  const std::uint32_t zero_image = (1u << 24) | (1u << 26) | (1u << 28);
+  const double shift_of[8] = {-1.0, 0.0, 1.0, 2.0, 0.0, 0.0, 0.0, 0.0};
   std::vector<double> storage(8 * n + 8);  // records, 64-byte aligned as the effect lays them out
   double* rec = storage.data() + (8 - (reinterpret_cast<std::uintptr_t>(storage.data()) / 8) % 8) % 8;
-  std::vector<std::uint32_t> partner(n + 8, 0);
+  std::vector<std::uint32_t> partner(n + 8, zero_image);
   const StreamingSourceTerms t = terms_of(s, &rows, 0.7);
   for (std::size_t k = 0; k < n; ++k) {
     const double r = 5e-6 * std::pow(1.13, static_cast<double>(k)), th = 0.37 * static_cast<double>(k);
     x[k] = r * std::cos(th); y[k] = r * std::sin(th) * 0.6; z[k] = r * std::sin(th) * 0.8;
     const double fields[8] = {x[k], y[k], z[k], static_cast<double>(rows.data.size()), t.w_re_m_s, t.alpha_re, t.beta_re, t.beta_im};
     std::copy(fields, fields + 8, rec + 8 * k);
-    partner[k] = static_cast<std::uint32_t>(k);
+    partner[k] = static_cast<std::uint32_t>(k) | zero_image;
   }
   const double rc = 1.2e-3;
   for (bool first : {false, true}) {
-    StreamingRowData d{partner.data(), zero.data(), zero.data(), zero.data(), rec, pool.data(), rows.rows, rows.eta_min,
+    const PackedEntries entries{partner.data(), (1u << 24) - 1u, 3u, 24, 2, shift_of};
+    StreamingRowData d{entries, rec, pool.data(), rows.rows, rows.eta_min,
                        1.0 / rows.h, rows.h, first ? &FirstOrderTable::instance() : nullptr, 1.0 / s.delta_m, rc * rc};
     double w[3];
     const std::uint64_t count = streaming_row(d, 0.0, 0.0, 0.0, 0, static_cast<std::int64_t>(n), w);
