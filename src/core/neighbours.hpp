@@ -50,6 +50,10 @@ class NeighbourList {
   // Vector kernels may read up to kPadding entries past the end of a row (and mask them off):
   // finish() appends that many harmless entries after the last row.
   static constexpr std::uint32_t kPadding = 8;
+  // The end of a row kb .. ke-1 rounded up to whole vectors of kPadding entries (within the padding).
+  static constexpr std::int64_t padded_end(std::int64_t kb, std::int64_t ke) {
+    return kb + (ke - kb + kPadding - 1) / kPadding * kPadding;
+  }
   static constexpr int kMaxImageBits = 8;
   std::uint32_t begin(std::size_t i) const { return start_[i]; }
   std::uint32_t end(std::size_t i) const { return start_[i + 1]; }

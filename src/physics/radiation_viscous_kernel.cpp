@@ -61,8 +61,7 @@ ViscousRowResult viscous_radiation_row(const ViscousRowData& d, std::uint32_t m,
   const double pre = d.prefactor;
   double fx = 0.0, fy = 0.0, fz = 0.0;
   std::uint64_t evaluated = 0, near = 0;
-  const std::int64_t lanes = NeighbourList::kPadding;
-  const std::int64_t kv = kb + (ke - kb + lanes - 1) / lanes * lanes;
+  const std::int64_t kv = NeighbourList::padded_end(kb, ke);
 #pragma omp simd reduction(+ : fx, fy, fz, evaluated, near)
   for (std::int64_t q = kb; q < kv; ++q) {
     const std::uint32_t wq = word[q], j = wq & index_mask;

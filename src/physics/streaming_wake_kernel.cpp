@@ -263,8 +263,7 @@ std::uint64_t streaming_row(const StreamingRowData& d, double xi, double yi, dou
   const double top = static_cast<double>(d.rows - 1);
   double wx = 0.0, wy = 0.0, wz = 0.0;
   std::uint64_t count = 0;
-  const std::int64_t lanes = NeighbourList::kPadding;
-  const std::int64_t kv = kb + (ke - kb + lanes - 1) / lanes * lanes;
+  const std::int64_t kv = NeighbourList::padded_end(kb, ke);
 #pragma omp simd reduction(+ : wx, wy, wz, count) simdlen(8)
   for (std::int64_t q = kb; q < kv; ++q) {
     const std::uint32_t wq = word[q], j = wq & pe.index_mask;

@@ -58,8 +58,7 @@ std::uint64_t wake_row(const WakeRowData& d, std::size_t i, std::int64_t kb, std
   const double rc2 = d.rc2, sigma = d.sigma, xi = px[i], yi = py[i], zi = pz[i];
   double wx = 0.0, wy = 0.0, wz = 0.0;
   std::uint64_t count = 0;
-  const std::int64_t lanes = NeighbourList::kPadding;
-  const std::int64_t kv = kb + (ke - kb + lanes - 1) / lanes * lanes;
+  const std::int64_t kv = NeighbourList::padded_end(kb, ke);
 #pragma omp simd reduction(+ : wx, wy, wz, count) simdlen(8)
   for (std::int64_t q = kb; q < kv; ++q) {
     const std::uint32_t wq = word[q], j = wq & index_mask;
