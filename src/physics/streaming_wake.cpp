@@ -23,7 +23,7 @@ std::shared_ptr<const streaming::StreamingTable> default_streaming_table() {
 // with eps = |S_j|/(omega R_j), M2 = omega R_j^2/nu, delta = sqrt(2 nu/omega) [m] and the scale
 // W Re [m/s] of the table's normalised mean field.
 StreamingSource make_streaming_source(double radius_m, double density_kg_m3, const Gas& gas, const AcousticField& field,
-                                      const streaming::StreamingTable& table) {
+                                      const streaming::StreamingTable& table, bool with_mean) {
   using cd = std::complex<double>;
   const double omega = field.omega(), nu = gas.kinematic_viscosity();
   const double tau = relaxation_time(radius_m, density_kg_m3, gas);
@@ -43,7 +43,7 @@ StreamingSource make_streaming_source(double radius_m, double density_kg_m3, con
           "wake.model = \"streaming\": a particle of radius {:.3g} um (eps = W/(omega R) = {:.3g}, M2 = omega R^2/nu = "
           "{:.3g}) is outside the streaming table (eps {}..{}, M2 {:.3g}..{:.3g}); extend it with `sonodem streaming-table`",
           radius_m * 1e6, eps, m2, table.eps().front(), table.eps().back(), table.m2().front(), table.m2().back()));
-    s.mean = streaming::NormalisedStreaming(table.modes_at(eps, m2), table.eta_min(), table.eta_step());
+    if (with_mean) s.mean = streaming::NormalisedStreaming(table.modes_at(eps, m2), table.eta_min(), table.eta_step());
   }
   s.first = streaming::UnsteadyStokes(m2, {1.0, 0.0});
   return s;
@@ -88,7 +88,7 @@ const StreamingWake::Class& StreamingWake::class_of(double radius_m, double dens
 }
 
 StreamingWake::Source StreamingWake::make_source(double radius_m, double density, const EffectContext& ctx) const {
-  const StreamingSource s = make_streaming_source(radius_m, density, ctx.gas, ctx.field, *params_.table);
+  const StreamingSource s = make_streaming_source(radius_m, density, ctx.gas, ctx.field, *params_.table, false);
   Source out;
   out.radius_m = radius_m;
   out.density = density;

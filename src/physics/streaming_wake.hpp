@@ -37,8 +37,11 @@ struct StreamingSource {
   streaming::UnsteadyStokes first;       // D per unit stream amplitude (R = 1, T0 = 1/omega)
 };
 
+// with_mean = false leaves `mean` empty (the interpolation of the table's modes is the costly part;
+// the pair kernel takes the mean field from the source's class instead). The range check is made
+// either way.
 StreamingSource make_streaming_source(double radius_m, double density_kg_m3, const Gas& gas, const AcousticField& field,
-                                      const streaming::StreamingTable& table);
+                                      const streaming::StreamingTable& table, bool with_mean = true);
 
 // Wake velocity [m/s] at r = x_i - x_j [m] and time t [s] (omega t is the acoustic phase).
 Vec3 streaming_wake_velocity(const Vec3& r, const StreamingSource& s, double omega_t, bool first_order);
