@@ -58,9 +58,6 @@ VolumeRun::VolumeRun(const CaseDef& d, const VolumeRunOptions& opt)
   sim_.add_observer(outputs_.get());
   const VolumeGeometry g = volume_geometry(def_);
   if (comm_->size() > 1) {
-    if (def_.integrator.scheme == "averaged")
-      throw ConfigError("integrator.scheme = \"averaged\" runs on one process only: it evaluates the effects itself, "
-                        "and the MPI work share covers the resolved schemes (exponential, verlet)");
     share_ = std::make_unique<RankShare>(*comm_, Domain(comm_->size(), g.edge_m, opt.bricks), strategy());
     sim_.set_work_share(share_.get());
   }

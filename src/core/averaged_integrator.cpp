@@ -94,6 +94,7 @@ void AveragedIntegrator::evaluate_phases(Simulation& sim, int periods, bool on_p
     const EffectContext ctx{phase_, sim.neighbour_list(), sim.box(), ps.gas, ps.drag, ps.field, t0 + tq, u,
                             slip_x_, slip_y_, slip_z_};
     for (const auto& effect : ps.effects) effect->accumulate(ctx, sums);
+    if (WorkShare* share = sim.work_share()) share->share_sums(sums);  // the other ranks' rows (MPI)
     sim.mutable_counters().pair_evaluations += sums.pair_evaluations;
     for (std::size_t i = 0; i < n; ++i) {
       double* r = &per_phase_[(i * nq + q) * kPerPhase];
@@ -287,6 +288,10 @@ std::vector<ContactPair> AveragedIntegrator::contacts(const Simulation& sim, dou
     for (std::uint32_t i = 0; i < n; ++i)
       for (std::uint32_t j = i + 1; j < n; ++j) test(i, j);
   }
+  if (WorkShare* share = sim.work_share()) {  // each rank searched the candidates of its rows (MPI)
+    allowed = share->min(allowed);
+    first = share->min(first);
+  }
   next_periods_ = std::clamp<std::int64_t>(static_cast<std::int64_t>(std::floor(allowed)), 1, params_.max_periods);
   if (params_.max_step_drift_m > 0.0 && n > 0) {
     // Each particle's drift relative to the mean stays within the Verlet list's step allowance.
@@ -305,7 +310,7 @@ std::vector<ContactPair> AveragedIntegrator::contacts(const Simulation& sim, dou
   std::sort(touching.begin(), touching.end(),
             [](const ContactPair& a, const ContactPair& b) { return a.i != b.i ? a.i < b.i : a.j < b.j; });
   touching.erase(std::unique(touching.begin(), touching.end()), touching.end());
-  *first_contact_s = touching.empty() ? sim.time() : first;
+  *first_contact_s = first == std::numeric_limits<double>::max() ? sim.time() : first;
   return touching;
 }
 

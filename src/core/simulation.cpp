@@ -102,9 +102,9 @@ void Simulation::resolve_contacts() {
   {
     PhaseTimer timer(times_, PhaseTimes::contacts);
     double first_contact = 0.0;
-    auto pairs = integrator_->contacts(*this, &first_contact);
-    if (!pairs.empty()) contact_time_ = first_contact;
+    auto pairs = integrator_->contacts(*this, &first_contact);  // first_contact: over every process
     if (share_) share_->share_pairs(pairs);
+    if (!pairs.empty()) contact_time_ = first_contact;
     MergeMap map;
     // A merged sphere can overlap a third particle: repeat until no overlap is left (docs/model.md 8).
     while (!pairs.empty()) {

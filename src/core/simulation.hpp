@@ -141,6 +141,7 @@ class Simulation {
   PhaseTimes& mutable_phase_times() { return times_; }
   // Shares rates and contacts with other processes (MPI runs); nullptr: a single process.
   void set_work_share(WorkShare* share) { share_ = share; }
+  WorkShare* work_share() const { return share_; }
 
  private:
   void resolve_contacts();

@@ -9,6 +9,7 @@
 
 #include "core/contact.hpp"
 #include "core/integrator.hpp"
+#include "physics/effect.hpp"
 
 namespace sonodem {
 
@@ -18,6 +19,10 @@ class WorkShare {
   // After each force evaluation: the owners' rates of every particle on every process, and the
   // total count of pair evaluations.
   virtual void share_rates(Rates& rates, std::uint64_t& pair_evaluations) = 0;
+  // The same for the raw effect sums (the averaged integrator's phase points).
+  virtual void share_sums(EffectSums& sums) = 0;
+  // The smallest of every process's v (the averaged integrator's step limit and first contact).
+  virtual double min(double v) = 0;
   // After each contact search over the owned candidates: every process's pairs, sorted by (i, j).
   virtual void share_pairs(std::vector<ContactPair>& pairs) = 0;
 };

@@ -22,6 +22,7 @@ class Comm {
   virtual std::vector<char> gather(const std::vector<char>& mine, std::vector<std::size_t>& counts) = 0;
   virtual std::uint64_t sum(std::uint64_t v) = 0;
   virtual int max(int v) = 0;
+  virtual double min(double v) = 0;
   virtual void max(int* v, int n) = 0;  // element by element, in place
   virtual void broadcast(std::string& text) = 0;  // rank 0's text on every rank
   virtual void barrier() = 0;
@@ -48,6 +49,7 @@ class SerialComm final : public Comm {
   }
   std::uint64_t sum(std::uint64_t v) override { return v; }
   int max(int v) override { return v; }
+  double min(double v) override { return v; }
   void max(int*, int) override {}
   void broadcast(std::string&) override {}
   void barrier() override {}

@@ -87,6 +87,13 @@ int MpiComm::max(int v) {
   return out;
 }
 
+double MpiComm::min(double v) {
+  double out = 0.0;
+  MPI_Allreduce(&v, &out, 1, MPI_DOUBLE, MPI_MIN, comm_);
+  bytes_sent += sizeof v;
+  return out;
+}
+
 void MpiComm::max(int* v, int n) {
   MPI_Allreduce(MPI_IN_PLACE, v, n, MPI_INT, MPI_MAX, comm_);
   bytes_sent += sizeof(int) * static_cast<std::uint64_t>(n);

@@ -18,6 +18,7 @@ class MpiComm final : public Comm {
   std::vector<char> allgather_known(const std::vector<char>& mine, const std::vector<std::size_t>& counts) override;
   std::uint64_t sum(std::uint64_t v) override;
   int max(int v) override;
+  double min(double v) override;
   void max(int* v, int n) override;
   void broadcast(std::string& text) override;
   void barrier() override;

@@ -19,12 +19,21 @@ RankShare::RankShare(Comm& comm, const Domain& domain, VerletCellStrategy& strat
 }
 
 void RankShare::share_rates(Rates& r, std::uint64_t& pair_evaluations) {
+  std::vector<double>* fields[] = {&r.ux, &r.uy, &r.uz, &r.beta, &r.ax, &r.ay, &r.az};
+  share_fields(fields, std::size(fields), pair_evaluations);
+}
+
+void RankShare::share_sums(EffectSums& s) {
+  std::vector<double>* fields[] = {&s.wx, &s.wy, &s.wz, &s.fx, &s.fy, &s.fz};
+  share_fields(fields, std::size(fields), s.pair_evaluations);
+}
+
+void RankShare::share_fields(std::vector<double>* const* fields, std::size_t count, std::uint64_t& pair_evaluations) {
   if (comm_.size() == 1) return;
   const std::vector<int>& owner = strategy_.owners();
   const int me = comm_.rank();
-  const std::size_t n = r.beta.size();
-  std::vector<double>* fields[] = {&r.ux, &r.uy, &r.uz, &r.beta, &r.ax, &r.ay, &r.az};
-  constexpr std::size_t kPerParticle = 7 * sizeof(double);
+  const std::size_t n = fields[0]->size();
+  const std::size_t kPerParticle = count * sizeof(double);
   // Every rank knows every owner: the sizes need no exchange. Each part starts with the rank's
   // count of pair evaluations, then its particles' rates in increasing index order.
   std::vector<std::size_t> counts(static_cast<std::size_t>(comm_.size()), sizeof(std::uint64_t));
@@ -34,7 +43,7 @@ void RankShare::share_rates(Rates& r, std::uint64_t& pair_evaluations) {
   pack(send_, pair_evaluations);
   for (std::size_t i = 0; i < n; ++i)
     if (owner[i] == me)
-      for (auto* f : fields) pack(send_, (*f)[i]);
+      for (std::size_t f = 0; f < count; ++f) pack(send_, (*fields[f])[i]);
   const std::vector<char> all = comm_.allgather_known(send_, counts);
   std::vector<const char*> cursor(counts.size());
   const char* base = all.data();
@@ -46,7 +55,7 @@ void RankShare::share_rates(Rates& r, std::uint64_t& pair_evaluations) {
   }
   for (std::size_t i = 0; i < n; ++i) {
     const char*& c = cursor[static_cast<std::size_t>(owner[i])];
-    for (auto* f : fields) (*f)[i] = unpack<double>(c);
+    for (std::size_t f = 0; f < count; ++f) (*fields[f])[i] = unpack<double>(c);
   }
 }
 

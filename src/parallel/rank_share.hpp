@@ -20,12 +20,17 @@ class RankShare final : public WorkShare {
   RankShare(Comm& comm, const Domain& domain, VerletCellStrategy& strategy);
 
   void share_rates(Rates& rates, std::uint64_t& pair_evaluations) override;
+  void share_sums(EffectSums& sums) override;
+  double min(double v) override { return comm_.min(v); }
   void share_pairs(std::vector<ContactPair>& pairs) override;
 
   const Domain& domain() const { return domain_; }
   Comm& comm() { return comm_; }
 
  private:
+  // The owners' values of every particle in each of the fields, on every rank.
+  void share_fields(std::vector<double>* const* fields, std::size_t count, std::uint64_t& pair_evaluations);
+
   Comm& comm_;
   Domain domain_;
   VerletCellStrategy& strategy_;

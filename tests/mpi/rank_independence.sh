@@ -52,6 +52,29 @@ same "$work/np1" "$work/stop" "stopped on 2 ranks, resumed on 3"
 echo "SIGINT on one of 2 ranks: checkpoint, resumed on 3 ranks, identical"
 passed=$((passed + 1))
 
+# The period-averaged integrator (whole periods per step, effects at Q phase points): 1, 2 and 3
+# ranks and the single-machine build give the same files; stopped on 2 ranks, resumed on 3.
+avg=("${sets[@]}" --set integrator.scheme=averaged --set run.t_end=0.015 --set output.interval=0.0025 --set output.vtk_interval=0.00375)
+for np in 1 2 3; do
+  "${mpi[@]}" -np $np "$prog" run "$case" -o "$work/avg$np" -q "${avg[@]}" > "$work/avg$np.log" 2>&1
+done
+merges=$(tail -1 "$work/avg1/timeseries.csv" | cut -d, -f7)
+[ "$merges" -gt 0 ] || { echo "FAIL: no merges in the averaged test run"; exit 1; }
+for np in 2 3; do same "$work/avg1" "$work/avg$np" "averaged scheme, $np ranks against 1"; done
+if [ -n "$serial" ]; then
+  OMP_NUM_THREADS=2 "$serial" run "$case" -o "$work/avg_serial" -q "${avg[@]}" > /dev/null
+  same "$work/avg1" "$work/avg_serial" "averaged scheme, single-machine build against MPI"
+fi
+set +e
+"${mpi[@]}" -np 2 "$prog" run "$case" -o "$work/avg_stop" -q --interrupt-at-step 10 "${avg[@]}" > /dev/null 2>&1
+rc=$?
+set -e
+[ "$rc" -eq 130 ] || { echo "FAIL: interrupted averaged 2-rank run exited $rc, expected 130"; exit 1; }
+"${mpi[@]}" -np 3 "$prog" resume "$work/avg_stop" -q > /dev/null 2>&1
+same "$work/avg1" "$work/avg_stop" "averaged scheme, stopped on 2 ranks, resumed on 3"
+echo "averaged scheme on 1, 2, 3 ranks${serial:+ and the single-machine build}: identical ($merges merges); stopped on 2, resumed on 3: identical"
+passed=$((passed + 1))
+
 # A real SIGTERM to one rank process of 4 (not to mpirun): all stop with a checkpoint.
 "${mpi[@]}" -np 4 "$prog" run "$case" -o "$work/term" -q "${sets[@]}" --set run.t_end=0.2 > "$work/term.log" 2>&1 &
 launcher=$!
