@@ -37,7 +37,7 @@ double phase_time(std::size_t q, std::size_t nq, double period) {  // [s] after 
 }  // namespace
 
 AveragedIntegrator::AveragedIntegrator(const AveragedParams& params, const PhysicsSet& physics)
-    : params_(params), states_(physics) {}
+    : params_(params), states_(physics, 12, params.state_class_width) {}
 
 void AveragedIntegrator::look_up_states(const Particles& p) {
   const std::size_t n = p.size();
@@ -78,7 +78,7 @@ void AveragedIntegrator::evaluate_phases(Simulation& sim, int periods, bool on_p
       double ox = dvx_[i] * drift_t, oy = dvy_[i] * drift_t, oz = dvz_[i] * drift_t;  // deviation's displacement
       double dvx = dvx_[i], dvy = dvy_[i], dvz = dvz_[i];
       if (on_predicted_path) {
-        const double* e = &predicted_[(i * nq + q) * 6];
+        const float* e = &predicted_[(i * nq + q) * 6];
         ox = e[0]; oy = e[1]; oz = e[2];
         dvx = e[3]; dvy = e[4]; dvz = e[5];
       }
@@ -97,11 +97,12 @@ void AveragedIntegrator::evaluate_phases(Simulation& sim, int periods, bool on_p
     if (WorkShare* share = sim.work_share()) share->share_sums(sums);  // the other ranks' rows (MPI)
     sim.mutable_counters().pair_evaluations += sums.pair_evaluations;
     for (std::size_t i = 0; i < n; ++i) {
-      double* r = &per_phase_[(i * nq + q) * kPerPhase];
+      float* r = &per_phase_[(i * nq + q) * kPerPhase];
       // The body forces are in the lone state already: F is what the pair effects add.
       const double body = p.mass(i) * states_.body_acceleration(p.density[i]);
-      r[0] = sums.wx[i]; r[1] = sums.wy[i]; r[2] = sums.wz[i];
-      r[3] = sums.fx[i]; r[4] = sums.fy[i]; r[5] = sums.fz[i] - body;
+      r[0] = static_cast<float>(sums.wx[i]); r[1] = static_cast<float>(sums.wy[i]); r[2] = static_cast<float>(sums.wz[i]);
+      r[3] = static_cast<float>(sums.fx[i]); r[4] = static_cast<float>(sums.fy[i]);
+      r[5] = static_cast<float>(sums.fz[i] - body);
     }
   }
 }
@@ -122,10 +123,10 @@ void AveragedIntegrator::integrate(Simulation& sim, int periods, bool commit) {
     drive_u[q] = target * u;
   }
   if (commit) {
-    path_.assign(n * nq * 3, 0.0);
+    path_.assign(n * nq * 3, 0.0f);
     path_max_.assign(n, 0.0);
   } else {
-    predicted_.assign(n * nq * 6, 0.0);
+    predicted_.assign(n * nq * 6, 0.0f);
   }
   // The middle period of the step (the mean of the two middle ones for an even count), where the
   // corrector evaluates the effects.
@@ -140,7 +141,7 @@ void AveragedIntegrator::integrate(Simulation& sim, int periods, bool commit) {
     for (int m = 0; m < last; ++m) {
       const double px0 = ox, py0 = oy, pz0 = oz;  // displacement at the period start
       for (std::size_t q = 0; q < nq; ++q) {
-        const double* r = &per_phase_[(i * nq + q) * kPerPhase];
+        const float* r = &per_phase_[(i * nq + q) * kPerPhase];
         const Lone& l = lone[q];
         const double sx = l.s0x + r[0] - dvx, sy = r[1] - dvy, sz = l.s0z + r[2] - dvz;
         const double c = drag.coefficient(radius, std::sqrt(sx * sx + sy * sy + sz * sz));
@@ -151,7 +152,7 @@ void AveragedIntegrator::integrate(Simulation& sim, int periods, bool commit) {
         if (!commit && (m == mid_lo || m == mid_hi)) {
           // The path at the phase point, the sub-step's midpoint, exactly as below over h / 2.
           const double half = -std::expm1(-0.5 * b * h), half_lag = half / b;
-          double* e = &predicted_[(i * nq + q) * 6];
+          float* e = &predicted_[(i * nq + q) * 6];
           e[0] += mid_weight * (ox + vix * 0.5 * h + (dvx - vix) * half_lag);
           e[1] += mid_weight * (oy + viy * 0.5 * h + (dvy - viy) * half_lag);
           e[2] += mid_weight * (oz + viz * 0.5 * h + (dvz - viz) * half_lag);
@@ -164,17 +165,18 @@ void AveragedIntegrator::integrate(Simulation& sim, int periods, bool commit) {
         dvy = viy + (dvy - viy) * (1.0 - one_minus_e);
         dvz = viz + (dvz - viz) * (1.0 - one_minus_e);
         if (commit && m == periods - 1) {
-          double* c = &path_[(i * nq + q) * 3];
-          c[0] = ox - px0; c[1] = oy - py0; c[2] = oz - pz0;
+          float* c = &path_[(i * nq + q) * 3];
+          c[0] = static_cast<float>(ox - px0); c[1] = static_cast<float>(oy - py0); c[2] = static_cast<float>(oz - pz0);
         }
       }
       if (commit && m == periods - 1) {
         const double cx = ox - px0, cy = oy - py0, cz = oz - pz0;  // the chord of the period
         for (std::size_t q = 0; q < nq; ++q) {
           const double f = (q + 1.0) / static_cast<double>(nq);
-          double* c = &path_[(i * nq + q) * 3];
-          c[0] -= cx * f; c[1] -= cy * f; c[2] -= cz * f;
-          path_max_[i] = std::max(path_max_[i], std::sqrt(c[0] * c[0] + c[1] * c[1] + c[2] * c[2]));
+          float* c = &path_[(i * nq + q) * 3];
+          const double ax = c[0] - cx * f, ay = c[1] - cy * f, az = c[2] - cz * f;
+          c[0] = static_cast<float>(ax); c[1] = static_cast<float>(ay); c[2] = static_cast<float>(az);
+          path_max_[i] = std::max(path_max_[i], std::sqrt(ax * ax + ay * ay + az * az));
         }
       }
     }
@@ -212,6 +214,10 @@ std::int64_t AveragedIntegrator::advance(Simulation& sim, std::int64_t max_ticks
     }
   }
   sim.neighbour_strategy().set_motion_margin(std::min(top[0][0] + top[0][1], top[1][0] + top[1][1]));
+  sim.neighbour_strategy().set_oscillation_bounds([this](double radius_m, double density) {
+    const PeriodicState& s = states_.get(radius_m, density);
+    return std::pair{s.excursion, s.half_gas_excursion};
+  });
   sim.update_neighbours();  // may reorder the particles
   look_up_states(sim.particles());
   sim.capture_step_start();
@@ -233,7 +239,7 @@ Vec3 AveragedIntegrator::path_offset(std::size_t i, double f) const {
   const double u = std::clamp(f, 0.0, 1.0) * static_cast<double>(nq);
   const auto q = std::min(static_cast<std::size_t>(u), nq - 1);
   const double w = u - static_cast<double>(q);
-  const double* b = &path_[(i * nq + q) * 3];
+  const float* b = &path_[(i * nq + q) * 3];
   const Vec3 end{b[0], b[1], b[2]};
   const Vec3 begin = q == 0 ? Vec3{} : Vec3{b[-3], b[-2], b[-1]};
   return begin + w * (end - begin);

@@ -30,6 +30,9 @@ struct AveragedParams {
   double gap_fraction = 0.05;    // relative drift per step <= this fraction of the smallest surface gap
   double max_step_drift_m = 0.0; // any particle's drift per step at most [m] (Verlet skin); 0 = none
   int contact_samples = 256;     // relative positions per period in the contact search
+  // Width in ln R of the size classes that share one lone periodic state (0: one per radius):
+  // a particle oscillates and settles as the class centre, within half the width of its radius.
+  double state_class_width = 0.0;
 };
 
 class AveragedIntegrator final : public Integrator {
@@ -60,13 +63,15 @@ class AveragedIntegrator final : public Integrator {
   int periods_ = 0;
   std::vector<const PeriodicState*> state_of_;
   std::vector<double> dvx_, dvy_, dvz_;  // deviation at the start of the step [m/s]
-  std::vector<double> per_phase_;        // kPerPhase values per (particle, phase point)
+  // Single precision (issue 8, memory): 6e-8 relative, far below the error of Q phase points.
+  std::vector<float> per_phase_;         // kPerPhase values per (particle, phase point)
   // The last pass's path at the middle period's phase points, per (particle, phase point):
   // displacement since the step start less the lone mean drift [m] (3), deviation dv [m/s] (3).
-  std::vector<double> predicted_;
+  std::vector<float> predicted_;
   // This step's deviation path within its last period, per (particle, sub-step end): position
   // less the straight chord of the period [m] (3 values); the contact search adds it.
-  std::vector<double> path_, path_max_;  // path_max_: largest |offset| per particle [m]
+  std::vector<float> path_;              // single precision, as per_phase_
+  std::vector<double> path_max_;         // largest |offset| per particle [m]
   Vec3 path_offset(std::size_t i, double period_fraction) const;
   Particles phase_;                      // the particles at one phase point
   std::vector<double> slip_x_, slip_y_, slip_z_;

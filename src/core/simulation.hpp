@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <utility>
 #include <vector>
 
 #include "core/contact.hpp"
@@ -33,6 +34,12 @@ class NeighbourStrategy {
   // Motion between the checks that the positions do not show [m] (the averaged integrator's
   // relative oscillation within a period); lists built with a skin keep room for it.
   virtual void set_motion_margin(double) {}
+  // Per particle, from (radius [m], density [kg/m^3]): bounds of its oscillation about the gas path
+  // and about half of it [m] (the averaged integrator's periodic states). With them a pair's
+  // margin is its own, min(e_i + e_j, h_i + h_j), not the largest of any pair (issue 8: the list
+  // then holds little more than the resolved one).
+  using OscillationBounds = std::function<std::pair<double, double>(double radius_m, double density_kg_m3)>;
+  virtual void set_oscillation_bounds(OscillationBounds) {}
   // The margin the current list was built with (checkpoints of the averaged integrator).
   virtual double built_margin() const { return 0.0; }
   virtual void restore_built_margin(double) {}

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <numbers>
 #include <numeric>
+#include <tuple>
 
 #include "core/serialize.hpp"
 
@@ -31,10 +32,17 @@ struct Grid {
 // particles (they are sorted by cell): its distances are computed in one vectorisable pass, then
 // the partners are appended.
 // Rows of particles owned by other ranks (owner[i] != rank) stay empty.
+// With per-particle oscillation bounds e, h (averaged integrator), a pair's margin is
+// min(e_i + e_j, h_i + h_j) (at most `margin`, which wake_r, search_r and skin include).
+struct PairMargins {
+  const double* e = nullptr;
+  const double* h = nullptr;
+  double margin = 0.0;  // the largest pair margin [m]
+};
 void build_rows(const Particles& p, const Box& box, const Grid& g, double wake_r, double search_r, double skin,
-                std::size_t i0, std::size_t i1, const int* owner, int rank, NeighbourList& out,
+                const PairMargins& pm, std::size_t i0, std::size_t i1, const int* owner, int rank, NeighbourList& out,
                 std::vector<ContactPair>& contacts) {
-  const double L = box.edge, wake_r2 = wake_r * wake_r, search_r2 = search_r * search_r;
+  const double L = box.edge, search_r2 = search_r * search_r;
   const double *__restrict px = p.x.data(), *__restrict py = p.y.data(), *__restrict pz = p.z.data();
   const double* __restrict radius = p.radius.data();
   std::vector<double> r2(64);
@@ -71,8 +79,11 @@ void build_rows(const Particles& p, const Box& box, const Grid& g, double wake_r
           for (std::uint32_t t = 0; t < m; ++t) {
             const std::uint32_t j = jb + t;
             if (zero_shift && j == i) continue;
-            if (d2[t] <= wake_r2) out.add(j, wa, wb, wc);
-            const double contact = radius[i] + radius[j] + skin;
+            // The pair's own margin replaces the largest one (no change without bounds).
+            const double less = pm.e ? pm.margin - std::min(pm.e[i] + pm.e[j], pm.h[i] + pm.h[j]) : 0.0;
+            const double wake = wake_r > 0.0 ? wake_r - less : 0.0;
+            if (d2[t] <= wake * wake) out.add(j, wa, wb, wc);
+            const double contact = radius[i] + radius[j] + skin - less;
             if (j > i && d2[t] <= contact * contact) contacts.push_back({static_cast<std::uint32_t>(i), j});
           }
         }
@@ -123,6 +134,12 @@ void VerletCellStrategy::build(Particles& p, const Box& box, NeighbourList& list
     for (std::size_t i = 0; i < n; ++i) owner_[i] = rank_of_(p.position(i));
   }
   const int* owner = rank_of_ ? owner_.data() : nullptr;
+  PairMargins pm;
+  if (bounds_ && margin_m_ > 0.0) {
+    bound_e_.resize(n); bound_h_.resize(n);
+    for (std::size_t i = 0; i < n; ++i) std::tie(bound_e_[i], bound_h_[i]) = bounds_(p.radius[i], p.density[i]);
+    pm = {bound_e_.data(), bound_h_.data(), margin_m_};
+  }
 
   // Rows in chunks of kRows per thread, built in parallel into small per-thread lists and
   // appended in order: the list does not depend on the number of threads, and the build needs no
@@ -141,7 +158,7 @@ void VerletCellStrategy::build(Particles& p, const Box& box, NeighbourList& list
     for (int t = 0; t < threads; ++t) {
       const std::size_t i0 = std::min(n, c0 + kRows * static_cast<std::size_t>(t)), i1 = std::min(n, i0 + kRows);
       block_contacts_[t].clear();
-      build_rows(p, box, g, wake_r, search_r, reach, i0, i1, owner, rank_, blocks_[t], block_contacts_[t]);
+      build_rows(p, box, g, wake_r, search_r, reach, pm, i0, i1, owner, rank_, blocks_[t], block_contacts_[t]);
     }
     for (int t = 0; t < threads; ++t) {
       list.append_rows(blocks_[t]);
@@ -170,6 +187,12 @@ bool VerletCellStrategy::needs_rebuild(const Particles& p) const {
     const double d = std::sqrt(dx * dx + dy * dy + dz * dz);
     if (d > top1) { top2 = top1; top1 = d; } else if (d > top2) { top2 = d; }
     growth = std::max(growth, p.radius[i] - ref_r_[i]);
+    if (bounds_ && built_margin_m_ > 0.0 && p.radius[i] != ref_r_[i]) {
+      // A merged particle oscillates with its new size: its pairs' margins may have grown.
+      const auto [e0, h0] = bounds_(ref_r_[i], p.density[i]);
+      const auto [e1, h1] = bounds_(p.radius[i], p.density[i]);
+      if (e1 > e0 || h1 > h0) return true;
+    }
   }
   // Any pair's separation changed by at most top1 + top2; contact distances grew by at most
   // 2 growth. 5 % of the skin is kept for the motion during the coming step (far more than

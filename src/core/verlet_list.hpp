@@ -28,6 +28,7 @@ class VerletCellStrategy final : public NeighbourStrategy {
   void after_merge(Particles& p, const Box& box, NeighbourList& list, const MergeMap& map) override;
   const std::vector<ContactPair>* contact_candidates() const override { return &contacts_; }
   void set_motion_margin(double margin_m) override { margin_m_ = margin_m; }
+  void set_oscillation_bounds(OscillationBounds b) override { bounds_ = std::move(b); }
   double built_margin() const override { return built_margin_m_; }
   void restore_built_margin(double m) override { built_margin_m_ = margin_m_ = m; }
 
@@ -60,6 +61,8 @@ class VerletCellStrategy final : public NeighbourStrategy {
   std::vector<double> ref_x_, ref_y_, ref_z_;  // positions at the last build [m]
   std::vector<double> ref_r_;                  // radii at the last build [m]
   std::vector<ContactPair> contacts_;
+  OscillationBounds bounds_;                   // see set_oscillation_bounds; empty: one margin
+  std::vector<double> bound_e_, bound_h_;      // the bounds per particle at the build [m] (scratch)
   int rank_ = 0;
   std::function<int(const Vec3&)> rank_of_;
   std::vector<int> owner_;

@@ -70,6 +70,10 @@ const std::vector<KeySpec>& case_schema() {
       {"integrator.gap_fraction", FIELD(integrator.gap_fraction), "-",
        "Averaged scheme: a step's relative drift of a pair at most this fraction of its surface gap.",
        {0.0, 1.0, true, false}},
+      {"integrator.state_class_width", FIELD(integrator.state_class_width), "-",
+       "Averaged scheme: width in ln(radius) of the size classes whose particles share one lone periodic state "
+       "(0: one state per radius; default 0 for pair cases, 1e-4 for volumes).",
+       closed(0.0, 0.01)},
       {"run.t_end", FIELD(run.t_end), "s", "Simulated time; pair cases give up then (default 0.5; volume 10).",
        {0.0, 1e9, true, false}},
       {"run.seed", FIELD(run.seed), "-", "Random seed (volume positions and radii).", closed(0, 9.2e18)},

@@ -68,6 +68,9 @@ struct IntegratorDef {
   std::int64_t corrections = 3;         // averaged: corrector passes on the predicted path
   std::int64_t max_periods = 64;        // averaged: periods per step at most
   double gap_fraction = 0.05;           // averaged: relative drift per step / smallest surface gap
+  // averaged: width in ln R of the size classes sharing a periodic state; default 0 (exact) for
+  // pair cases, 1e-4 for volumes (state_class_width())
+  std::optional<double> state_class_width;
 };
 
 struct RunDef {
@@ -119,6 +122,7 @@ struct CaseDef {
 
   bool is_pair() const { return kind.type == "pair"; }
   double t_end() const { return run.t_end.value_or(is_pair() ? 0.5 : 10.0); }
+  double state_class_width() const { return integrator.state_class_width.value_or(is_pair() ? 0.0 : 1e-4); }
 };
 
 // --- schema ------------------------------------------------------------------------------------

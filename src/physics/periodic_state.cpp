@@ -66,9 +66,14 @@ double relative_swing(const PeriodicState& a, const PeriodicState& b) {
   return std::hypot(bound[0] + std::abs(start[0]), bound[1] + std::abs(start[1]));
 }
 
-PeriodicStates::PeriodicStates(const PhysicsSet& ps, int harmonics)
+PeriodicStates::PeriodicStates(const PhysicsSet& ps, int harmonics, double class_width)
     : gas_(ps.gas), field_(ps.field), drag_(ps.drag), entrainment_(ps.entrainment), body_(ps.body),
-      harmonics_(harmonics) {}
+      harmonics_(harmonics), class_width_(class_width) {}
+
+double PeriodicStates::class_radius(double radius) const {
+  if (class_width_ <= 0.0) return radius;
+  return std::exp(std::round(std::log(radius) / class_width_) * class_width_);
+}
 
 double PeriodicStates::body_acceleration(double density) const {
   double a_z = 0.0;  // docs/model.md 3: -g + (rho_g / rho_p) g [m/s^2]
@@ -78,9 +83,10 @@ double PeriodicStates::body_acceleration(double density) const {
 }
 
 const PeriodicState& PeriodicStates::get(double radius, double density) {
-  const Key key{std::bit_cast<std::uint64_t>(radius), std::bit_cast<std::uint64_t>(density)};
+  const double r = class_radius(radius);
+  const Key key{std::bit_cast<std::uint64_t>(r), std::bit_cast<std::uint64_t>(density)};
   auto it = cache_.find(key);
-  if (it == cache_.end()) it = cache_.emplace(key, compute(radius, density)).first;
+  if (it == cache_.end()) it = cache_.emplace(key, compute(r, density)).first;
   return it->second;
 }
 

@@ -50,8 +50,13 @@ double relative_swing(const PeriodicState& a, const PeriodicState& b);
 // their new size. Deterministic: a state depends only on its key.
 class PeriodicStates {
  public:
-  explicit PeriodicStates(const PhysicsSet& physics, int harmonics = 12);
+  // class_width > 0: radii in one class of that width in ln R share the state of the class centre
+  // exp(k class_width) (issue 8: memory and set-up time of large lognormal volumes, where every
+  // radius differs); 0: one state per exact radius.
+  explicit PeriodicStates(const PhysicsSet& physics, int harmonics = 12, double class_width = 0.0);
   const PeriodicState& get(double radius_m, double density_kg_m3);
+  // The radius whose state get(radius_m, ...) returns [m].
+  double class_radius(double radius_m) const;
   std::size_t size() const { return cache_.size(); }
   void clear() { cache_.clear(); }
   // Body acceleration of the lone state along z [m/s^2] (gravity and buoyancy as configured).
@@ -74,6 +79,7 @@ class PeriodicStates {
   Entrainment entrainment_;
   BodyForceParams body_;
   int harmonics_;
+  double class_width_;
   std::unordered_map<Key, PeriodicState, KeyHash> cache_;
 };
 

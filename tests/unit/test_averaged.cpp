@@ -153,6 +153,29 @@ TEST(Averaged, VolumeResumeEqualsUninterrupted) {
   std::filesystem::remove_all(full.parent_path());
 }
 
+TEST(PeriodicState, SizeClassesShareTheStateOfTheirCentre) {
+  // integrator.state_class_width (issue 8): radii within one class share one cached state, that of
+  // the class centre, which is within half the width in ln R of each radius, so that the settling
+  // speed (~R^2) and the amplitude differ from the radius's own by at most about the width.
+  const PhysicsSet ps = with_gravity(bare_physics(1400.0, 1.218, DragLaw::oseen));
+  const double width = 1e-4;
+  PeriodicStates classes(ps, 12, width), exact(ps);
+  const double centre = std::exp(std::round(std::log(1.3e-6) / width) * width);
+  const PeriodicState& a = classes.get(centre * (1.0 + 0.3 * width), 2236.66);
+  const PeriodicState& b = classes.get(centre * (1.0 - 0.3 * width), 2236.66);
+  EXPECT_EQ(&a, &b);
+  EXPECT_EQ(classes.size(), 1u);
+  EXPECT_NE(&classes.get(centre * (1.0 + 0.7 * width), 2236.66), &a);
+  for (double r : {0.4e-6, 1.3e-6, 4.1e-6}) {
+    const PeriodicState& c = classes.get(r, 2236.66);
+    const PeriodicState& e = exact.get(r, 2236.66);
+    EXPECT_LE(std::abs(std::log(classes.class_radius(r) / r)), 0.5 * width * (1.0 + 1e-9));
+    EXPECT_LE(std::abs(c.mean_z() / e.mean_z() - 1.0), 1.05 * width) << r;
+    EXPECT_LE(std::abs(std::hypot(c.cx[1], c.cx[2]) / std::hypot(e.cx[1], e.cx[2]) - 1.0), 1.05 * width) << r;
+    EXPECT_GT(std::abs(c.mean_z() / e.mean_z() - 1.0), 0.0) << r;  // a class state, not the exact one
+  }
+}
+
 TEST(PeriodicState, RelativeSwingBoundsTheRelativeOscillation) {
   // The bound of |xi_a - xi_b| used by the contact search and the step limit (docs/averaged.md 3):
   // above the sampled maximum, far below the sum of the excursions for similar sizes, zero for one size.

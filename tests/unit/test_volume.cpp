@@ -62,6 +62,47 @@ TEST_P(VerletAgainstBruteForce, SamePartnersAndImages) {
   EXPECT_GT(brute.entries(), 0u);
 }
 
+TEST_P(VerletAgainstBruteForce, PairMarginsKeepEveryPairWithinItsOwnReach) {
+  // The averaged integrator's lists (issue 8): with per-particle oscillation bounds e, h a pair is
+  // listed when within r_c + skin + min(e_i + e_j, h_i + h_j), its own margin, not the largest.
+  const double edge = 1e-3, cutoff = GetParam() * edge, skin = 0.05 * edge;
+  Particles p = random_particles(300, edge, 12);
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> size(0.5e-6, 3e-6);
+  for (double& r : p.radius) r = size(rng);
+  // e grows faster with size than h, so that either sum can be the smaller one.
+  auto bounds = [](double r, double) { return std::pair{40e-6 * (r / 1e-6) * (r / 1e-6), 30e-6 * (r / 1e-6)}; };
+  double top_e[2] = {0, 0}, top_h[2] = {0, 0};
+  for (double r : p.radius) {
+    const auto [e, h] = bounds(r, 0.0);
+    if (e > top_e[0]) { top_e[1] = top_e[0]; top_e[0] = e; } else { top_e[1] = std::max(top_e[1], e); }
+    if (h > top_h[0]) { top_h[1] = top_h[0]; top_h[0] = h; } else { top_h[1] = std::max(top_h[1], h); }
+  }
+  const double margin = std::min(top_e[0] + top_e[1], top_h[0] + top_h[1]);
+  VerletCellStrategy strategy({cutoff, skin});
+  strategy.set_motion_margin(margin);
+  strategy.set_oscillation_bounds(bounds);
+  NeighbourList verlet, brute;
+  strategy.build(p, Box::cube(edge), verlet);  // sorts the particles
+  brute.build_brute_force(p, Box::cube(edge), cutoff + skin + margin);
+  std::vector<std::vector<Entry>> expected(p.size());
+  std::size_t dropped = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    brute.for_each_partner(i, [&](std::uint32_t j, const Vec3& s) {
+      const auto [ei, hi] = bounds(p.radius[i], 0.0);
+      const auto [ej, hj] = bounds(p.radius[j], 0.0);
+      if (norm(p.position(i) - p.position(j) - s) <= cutoff + skin + std::min(ei + ej, hi + hj))
+        expected[i].emplace_back(j, std::lround(s.x / edge), std::lround(s.y / edge), std::lround(s.z / edge));
+      else
+        ++dropped;
+    });
+    std::sort(expected[i].begin(), expected[i].end());
+  }
+  EXPECT_EQ(rows_of(verlet, edge), expected);
+  EXPECT_GT(dropped, brute.entries() / 10);  // the pair margins matter in this sample
+  EXPECT_LT(verlet.entries(), brute.entries());
+}
+
 INSTANTIATE_TEST_SUITE_P(CutoffOverEdge, VerletAgainstBruteForce, ::testing::Values(0.2, 0.45, 0.6, 1.3));
 
 namespace {
