@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "cases/volume.hpp"
+#include "core/averaged_integrator.hpp"
 #include "io/config.hpp"
 
 using namespace sonodem;
@@ -55,6 +56,8 @@ int main(int argc, char** argv) {
     fmt::print(stderr, "peak_rss_kib={} list_entries_per_particle={:.1f} list_capacity_bytes_per_particle={:.1f}\n",
                usage.ru_maxrss, static_cast<double>(sim.neighbour_list().entries()) / n,
                static_cast<double>(sim.neighbour_list().bytes()) / n);
+    if (auto* avg = dynamic_cast<AveragedIntegrator*>(&sim.integrator()))
+      fmt::print(stderr, "periodic_states={}\n", avg->states().size());
   } catch (const std::exception& e) {
     fmt::print(stderr, "volume_scaling: {}\n", e.what());
     return 2;
