@@ -4,6 +4,9 @@
 
 #include <omp.h>
 
+#include <algorithm>
+#include <cmath>
+
 #include "cases/volume.hpp"
 #include "io/config.hpp"
 
@@ -38,3 +41,42 @@ static void BM_Volume145dB333(benchmark::State& s) { run_steps(s, "145dB_333_a72
 BENCHMARK(BM_Volume145dB333)->Unit(benchmark::kMillisecond)->MinTime(3.0);
 static void BM_Volume142dB2664(benchmark::State& s) { run_steps(s, "142dB_2664_a432.toml", {"wake.tangential=oseen"}); }
 BENCHMARK(BM_Volume142dB2664)->Unit(benchmark::kMillisecond)->MinTime(3.0);
+
+namespace {
+// One acoustic period per iteration, resolved (250 steps) or period-averaged (one step of one or
+// more periods) side by side (issue 8): periods and particle-periods per second, and pair
+// evaluations per period, the figure the averaged scheme is meant to cut.
+void run_periods(benchmark::State& state, const std::string& file, std::vector<std::string> sets) {
+  sets.push_back("run.t_end=1.0");
+  const CaseDef def = load_case(SONODEM_SOURCE_DIR "/examples/flyash/" + file, sets);
+  Simulation sim = make_volume_simulation(def);
+  const auto ticks_per_period = std::max<std::int64_t>(1, std::llround(1.0 / (def.acoustic.frequency * sim.dt())));
+  while (sim.counters().steps < 2 * ticks_per_period) sim.step();  // first list build out of the timing
+  const auto evals0 = sim.counters().pair_evaluations;
+  const auto ticks0 = sim.counters().steps;
+  double particle_periods = 0.0;
+  for (auto _ : state) {
+    const auto target = sim.counters().steps + ticks_per_period;
+    while (sim.counters().steps < target) sim.step();
+    particle_periods += static_cast<double>(sim.particles().size());
+  }
+  const double periods = static_cast<double>(sim.counters().steps - ticks0) / static_cast<double>(ticks_per_period);
+  state.counters["threads"] = omp_get_max_threads();
+  state.counters["periods/s"] = benchmark::Counter(periods, benchmark::Counter::kIsRate);
+  state.counters["particle-periods/s"] = benchmark::Counter(particle_periods, benchmark::Counter::kIsRate);
+  state.counters["pairs/period"] = static_cast<double>(sim.counters().pair_evaluations - evals0) / periods;
+}
+}  // namespace
+
+static void BM_Period142dB2664_Resolved(benchmark::State& s) {
+  run_periods(s, "142dB_2664_a432.toml", {"wake.tangential=oseen"});
+}
+BENCHMARK(BM_Period142dB2664_Resolved)->Unit(benchmark::kMillisecond)->MinTime(3.0);
+static void BM_Period142dB2664_Averaged(benchmark::State& s) {
+  run_periods(s, "142dB_2664_a432.toml", {"wake.tangential=oseen", "integrator.scheme=averaged"});
+}
+BENCHMARK(BM_Period142dB2664_Averaged)->Unit(benchmark::kMillisecond)->MinTime(3.0);
+static void BM_Period142dB2664_AveragedPredictorOnly(benchmark::State& s) {
+  run_periods(s, "142dB_2664_a432.toml", {"wake.tangential=oseen", "integrator.scheme=averaged", "integrator.corrections=0"});
+}
+BENCHMARK(BM_Period142dB2664_AveragedPredictorOnly)->Unit(benchmark::kMillisecond)->MinTime(3.0);
