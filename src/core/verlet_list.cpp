@@ -181,7 +181,7 @@ bool VerletCellStrategy::needs_rebuild(const Particles& p) const {
   double mx = 0.0, my = 0.0, mz = 0.0;
   for (std::size_t i = 0; i < n; ++i) { mx += p.x[i] - ref_x_[i]; my += p.y[i] - ref_y_[i]; mz += p.z[i] - ref_z_[i]; }
   mx /= static_cast<double>(n); my /= static_cast<double>(n); mz /= static_cast<double>(n);
-  double top1 = 0.0, top2 = 0.0, growth = 0.0;
+  double top1 = 0.0, top2 = 0.0, growth = 0.0, margin_growth = 0.0;
   for (std::size_t i = 0; i < n; ++i) {
     const double dx = p.x[i] - ref_x_[i] - mx, dy = p.y[i] - ref_y_[i] - my, dz = p.z[i] - ref_z_[i] - mz;
     const double d = std::sqrt(dx * dx + dy * dy + dz * dz);
@@ -191,13 +191,14 @@ bool VerletCellStrategy::needs_rebuild(const Particles& p) const {
       // A merged particle oscillates with its new size: its pairs' margins may have grown.
       const auto [e0, h0] = bounds_(ref_r_[i], p.density[i]);
       const auto [e1, h1] = bounds_(p.radius[i], p.density[i]);
-      if (e1 > e0 || h1 > h0) return true;
+      margin_growth = std::max({margin_growth, e1 - e0, h1 - h0});
     }
   }
   // Any pair's separation changed by at most top1 + top2; contact distances grew by at most
-  // 2 growth. 5 % of the skin is kept for the motion during the coming step (far more than
-  // one step moves at 250 steps per period).
-  return top1 + top2 + 2.0 * growth > 0.95 * params_.skin_m || margin_m_ > built_margin_m_;
+  // 2 growth, and pair margins (averaged integrator) by at most 2 margin_growth. 5 % of the skin
+  // is kept for the motion during the coming step (far more than one step moves at 250 steps per
+  // period).
+  return top1 + top2 + 2.0 * (growth + margin_growth) > 0.95 * params_.skin_m || margin_m_ > built_margin_m_;
 }
 
 bool VerletCellStrategy::update(Particles& p, const Box& box, NeighbourList& list) {
