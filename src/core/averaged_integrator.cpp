@@ -23,9 +23,9 @@ constexpr char kStateTag[8] = "AVG-01";  // the integrator's block in a checkpoi
 struct Lone {
   double s0x, s0z, g0x, g0z, c0;
 };
-Lone lone_at(const PeriodicState& s, double radius, double tq, double slip_u, double drive_u, const Drag& drag) {
-  double vx, vz;
-  s.velocity(tq, vx, vz);
+// v: the lone velocity (x, z) there [m/s] (PhaseTable).
+Lone lone_at(const double* v, double radius, double slip_u, double drive_u, const Drag& drag) {
+  const double vx = v[0], vz = v[1];
   Lone l{slip_u - vx, -vz, drive_u - vx, -vz, 0.0};
   l.c0 = drag.coefficient(radius, std::hypot(l.s0x, l.s0z));
   return l;
@@ -39,16 +39,33 @@ double phase_time(std::size_t q, std::size_t nq, double period) {  // [s] after 
 AveragedIntegrator::AveragedIntegrator(const AveragedParams& params, const PhysicsSet& physics)
     : params_(params), states_(physics, 12, params.state_class_width) {}
 
-void AveragedIntegrator::look_up_states(const Particles& p) {
-  const std::size_t n = p.size();
+const double* AveragedIntegrator::phase_table(const PeriodicState& s, double period) {
+  auto [it, fresh] = tables_.try_emplace(&s);
+  if (fresh) {
+    const std::size_t nq = static_cast<std::size_t>(params_.phase_points);
+    std::vector<double>& t = it->second;
+    t.resize(4 * nq + 2);
+    for (std::size_t q = 0; q < nq; ++q) {
+      const double tq = phase_time(q, nq, period);
+      s.velocity(tq, t[4 * q], t[4 * q + 1]);
+      s.displacement(tq, t[4 * q + 2], t[4 * q + 3]);
+    }
+    s.velocity(0.0, t[4 * nq], t[4 * nq + 1]);
+  }
+  return it->second.data();
+}
+
+void AveragedIntegrator::look_up_states(const Particles& p, double period) {
+  const std::size_t n = p.size(), nq = static_cast<std::size_t>(params_.phase_points);
   state_of_.resize(n);
+  table_of_.resize(n);
   dvx_.resize(n); dvy_.resize(n); dvz_.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
     const PeriodicState& s = states_.get(p.radius[i], p.density[i]);
     state_of_[i] = &s;
-    double vx0, vz0;  // the lone state at the start of a period
-    s.velocity(0.0, vx0, vz0);
-    dvx_[i] = p.vx[i] - vx0; dvy_[i] = p.vy[i]; dvz_[i] = p.vz[i] - vz0;
+    table_of_[i] = phase_table(s, period);
+    const double* start = table_of_[i] + 4 * nq;  // the lone state at the start of a period
+    dvx_[i] = p.vx[i] - start[0]; dvy_[i] = p.vy[i]; dvz_[i] = p.vz[i] - start[1];
   }
 }
 
@@ -72,9 +89,8 @@ void AveragedIntegrator::evaluate_phases(Simulation& sim, int periods, bool on_p
     const double u = ps.field.velocity(t0 + tq);
     for (std::size_t i = 0; i < n; ++i) {
       const PeriodicState& s = *state_of_[i];
-      double vx, vz, xx, xz;
-      s.velocity(tq, vx, vz);
-      s.displacement(tq, xx, xz);
+      const double* tab = table_of_[i] + 4 * q;
+      const double vx = tab[0], vz = tab[1], xx = tab[2], xz = tab[3];
       double ox = dvx_[i] * drift_t, oy = dvy_[i] * drift_t, oz = dvz_[i] * drift_t;  // deviation's displacement
       double dvx = dvx_[i], dvy = dvy_[i], dvz = dvz_[i];
       if (on_predicted_path) {
@@ -135,7 +151,8 @@ void AveragedIntegrator::integrate(Simulation& sim, int periods, bool commit) {
   auto one = [&](std::size_t i, std::vector<Lone>& lone) {
     const PeriodicState& s = *state_of_[i];
     const double radius = p.radius[i], inv_mass = 1.0 / p.mass(i);
-    for (std::size_t q = 0; q < nq; ++q) lone[q] = lone_at(s, radius, phase_time(q, nq, period), slip_u[q], drive_u[q], drag);
+    const double* tab = table_of_[i];
+    for (std::size_t q = 0; q < nq; ++q) lone[q] = lone_at(tab + 4 * q, radius, slip_u[q], drive_u[q], drag);
     double dvx = dvx_[i], dvy = dvy_[i], dvz = dvz_[i], ox = 0.0, oy = 0.0, oz = 0.0;
     const int last = commit ? periods : mid_hi + 1;  // a prediction needs only the middle period
     for (int m = 0; m < last; ++m) {
@@ -181,8 +198,7 @@ void AveragedIntegrator::integrate(Simulation& sim, int periods, bool commit) {
       }
     }
     if (!commit) return;
-    double vx0, vz0;
-    s.velocity(0.0, vx0, vz0);
+    const double vx0 = tab[4 * nq], vz0 = tab[4 * nq + 1];
     const double span = periods * period;  // [s]
     p.x[i] += s.mean_x() * span + ox; p.y[i] += oy; p.z[i] += s.mean_z() * span + oz;
     p.vx[i] = vx0 + dvx; p.vy[i] = dvy; p.vz[i] = vz0 + dvz;
@@ -203,7 +219,7 @@ void AveragedIntegrator::integrate(Simulation& sim, int periods, bool commit) {
 std::int64_t AveragedIntegrator::advance(Simulation& sim, std::int64_t max_ticks) {
   const int periods = static_cast<int>(std::clamp<std::int64_t>(std::min(next_periods_, max_ticks), 1, params_.max_periods));
   // The list is checked at whole periods; the relative oscillation can carry pairs farther.
-  look_up_states(sim.particles());
+  look_up_states(sim.particles(), sim.dt());
   // Two bounds of a pair's relative oscillation, the sum of the two largest excursions about the
   // gas path or about half of it (periodic_state.hpp): the smaller one.
   double top[2][2] = {{0.0, 0.0}, {0.0, 0.0}};
@@ -219,7 +235,7 @@ std::int64_t AveragedIntegrator::advance(Simulation& sim, std::int64_t max_ticks
     return std::pair{s.excursion, s.half_gas_excursion};
   });
   sim.update_neighbours();  // may reorder the particles
-  look_up_states(sim.particles());
+  look_up_states(sim.particles(), sim.dt());
   sim.capture_step_start();
   evaluate_phases(sim, periods, false);
   for (int k = 0; k < params_.corrections; ++k) {

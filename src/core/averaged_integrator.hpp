@@ -15,6 +15,7 @@
 // inertia all follow from that integration. Contacts: the closest approach of the relative path
 // (mean drift plus relative oscillation) sampled along the step.
 #include <cstdint>
+#include <unordered_map>
 #include <vector>
 
 #include "core/integrator.hpp"
@@ -50,7 +51,11 @@ class AveragedIntegrator final : public Integrator {
   PeriodicStates& states() { return states_; }
 
  private:
-  void look_up_states(const Particles& p);
+  void look_up_states(const Particles& p, double period_s);
+  // A state's lone velocity and displacement (x, z) at the Q phase points, then its velocity at
+  // the period start: 4 Q + 2 values, computed once per state (the Fourier series evaluated per
+  // particle and phase point took about 45 % of an averaged step).
+  const double* phase_table(const PeriodicState& s, double period_s);
   void evaluate_phases(Simulation& sim, int periods, bool on_predicted_path);
   void integrate(Simulation& sim, int periods, bool commit);
 
@@ -62,6 +67,8 @@ class AveragedIntegrator final : public Integrator {
   // Scratch of one step.
   int periods_ = 0;
   std::vector<const PeriodicState*> state_of_;
+  std::vector<const double*> table_of_;
+  std::unordered_map<const PeriodicState*, std::vector<double>> tables_;
   std::vector<double> dvx_, dvy_, dvz_;  // deviation at the start of the step [m/s]
   // Single precision (issue 8, memory): 6e-8 relative, far below the error of Q phase points.
   std::vector<float> per_phase_;         // kPerPhase values per (particle, phase point)
