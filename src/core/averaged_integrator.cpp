@@ -23,7 +23,7 @@ constexpr char kStateTag[8] = "AVG-01";  // the integrator's block in a checkpoi
 struct Lone {
   double s0x, s0z, g0x, g0z, c0;
 };
-// v: the lone velocity (x, z) there [m/s] (PhaseTable).
+// v: the lone velocity (x, z) there [m/s], from phase_table.
 Lone lone_at(const double* v, double radius, double slip_u, double drive_u, const Drag& drag) {
   const double vx = v[0], vz = v[1];
   Lone l{slip_u - vx, -vz, drive_u - vx, -vz, 0.0};
