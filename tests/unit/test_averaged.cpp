@@ -14,6 +14,7 @@
 #include "cases/volume.hpp"
 #include "cases/volume_run.hpp"
 #include "core/averaged_integrator.hpp"
+#include "core/verlet_list.hpp"
 #include "run_helpers.hpp"
 #include "helpers.hpp"
 #include "io/checkpoint.hpp"
@@ -151,6 +152,45 @@ TEST(Averaged, VolumeStateIndependentOfThreadCount) {
 TEST(Averaged, VolumeResumeEqualsUninterrupted) {
   const auto full = test::expect_resume_equals_uninterrupted(dense_averaged(0.004), 2, 4, "sonodem_test_resume_averaged");
   std::filesystem::remove_all(full.parent_path());
+}
+
+TEST(Averaged, ListHoldsEveryPairThatItsOscillationCanBringWithinReach) {
+  // The list invariant behind the per-pair margins (docs/averaged.md 2), checked after every step
+  // of a merging volume: a pair missing from the list is farther than r_c (a wake pair) or
+  // R_i + R_j (a contact candidate) by more than its own margin min(e_i + e_j, h_i + h_j), taken
+  // from the particles' current sizes, so merged particles count with their new oscillation.
+  // (Halving the pair margins in the builder makes it fail at 41 pairs; leaving out the charge of
+  // margin growth to the skin does not, here: the skin's slack absorbs it in this volume.)
+  const CaseDef def = load_case(kFlyash, {"volume.count=200", "volume.concentration=1e13", "wake.cutoff_factor=100",
+                                          "acoustic.spl=150", "integrator.scheme=averaged", "run.t_end=1"});
+  Simulation sim = make_volume_simulation(def);
+  const auto& verlet = dynamic_cast<const VerletCellStrategy&>(sim.neighbour_strategy());
+  auto& avg = dynamic_cast<AveragedIntegrator&>(sim.integrator());
+  const double rc = verlet.params().cutoff_m;
+  ASSERT_LT(rc, 0.5 * sim.box().edge);  // one image per pair: the minimum image is the pair
+  std::int64_t checked_after_merges = 0;
+  for (int step = 0; step < 40; ++step) {
+    const auto merges = sim.counters().merges;
+    sim.step();
+    sim.update_neighbours();  // as the next step begins
+    const Particles& p = sim.particles();
+    const std::size_t n = p.size();
+    std::vector<char> listed(n * n, 0), candidate(n * n, 0);
+    for (std::size_t i = 0; i < n; ++i)
+      sim.neighbour_list().for_each_partner(i, [&](std::uint32_t j, const Vec3&) { listed[i * n + j] = 1; });
+    for (const ContactPair& c : *sim.contact_candidates()) candidate[c.i * n + c.j] = 1;
+    for (std::size_t i = 0; i < n; ++i)
+      for (std::size_t j = i + 1; j < n; ++j) {
+        const PeriodicState& a = avg.states().get(p.radius[i], p.density[i]);
+        const PeriodicState& b = avg.states().get(p.radius[j], p.density[j]);
+        const double margin = std::min(a.excursion + b.excursion, a.half_gas_excursion + b.half_gas_excursion);
+        const double d = norm(sim.box().minimum_image(p.position(i) - p.position(j)));
+        if (!listed[i * n + j] || !listed[j * n + i]) EXPECT_GT(d - margin, rc) << "step " << step << " pair " << i << ", " << j;
+        if (!candidate[i * n + j]) EXPECT_GT(d - margin, p.radius[i] + p.radius[j]) << "step " << step;
+      }
+    if (sim.counters().merges > merges) ++checked_after_merges;
+  }
+  EXPECT_GT(checked_after_merges, 3);  // the merges whose margin growth the test is about
 }
 
 TEST(PeriodicState, SizeClassesShareTheStateOfTheirCentre) {
