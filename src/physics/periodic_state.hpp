@@ -51,8 +51,8 @@ double relative_swing(const PeriodicState& a, const PeriodicState& b);
 class PeriodicStates {
  public:
   // class_width > 0: radii in one class of that width in ln R share the state of the class centre
-  // exp(k class_width) (issue 8: memory and set-up time of large lognormal volumes, where every
-  // radius differs); 0: one state per exact radius.
+  // exp(k class_width) [m] (docs/averaged.md 1, size classes: memory and set-up time of large
+  // lognormal volumes, where every radius differs); 0: one state per exact radius.
   explicit PeriodicStates(const PhysicsSet& physics, int harmonics = 12, double class_width = 0.0);
   const PeriodicState& get(double radius_m, double density_kg_m3);
   // The radius whose state get(radius_m, ...) returns [m].
