@@ -32,8 +32,9 @@ struct Grid {
 // particles (they are sorted by cell): its distances are computed in one vectorisable pass, then
 // the partners are appended.
 // Rows of particles owned by other ranks (owner[i] != rank) stay empty.
-// With per-particle oscillation bounds e, h [m] (averaged integrator, docs/averaged.md 2), a pair's margin is
-// min(e_i + e_j, h_i + h_j) (at most `margin`, which wake_r, search_r and skin include).
+// With per-particle oscillation bounds e, h [m] (averaged integrator, docs/averaged.md 2), a
+// pair's margin is min(e_i + e_j, h_i + h_j) (at most `margin`, which wake_r, search_r and skin
+// include).
 struct PairMargins {
   const double* e = nullptr;
   const double* h = nullptr;
