@@ -63,6 +63,7 @@ std::unique_ptr<Integrator> make_integrator(const CaseDef& def, const PhysicsSet
   p.max_periods = static_cast<int>(def.integrator.max_periods);
   p.gap_fraction = def.integrator.gap_fraction;
   p.corrections = static_cast<int>(def.integrator.corrections);
+  p.predictor = def.integrator.predictor == "history" ? Predictor::history : Predictor::straight;
   p.state_class_width = def.state_class_width();
   p.max_step_drift_m = max_step_drift_m;
   return std::make_unique<AveragedIntegrator>(p, physics);

@@ -15,7 +15,9 @@ namespace {
 // phase point instead of 11 (issue 8, memory).
 constexpr std::size_t kPerPhase = 6;
 constexpr std::size_t kParallelThreshold = 256;
-constexpr char kStateTag[8] = "AVG-01";  // the integrator's block in a checkpoint
+// The integrator's block in a checkpoint; AVG-02 adds the path history (AVG-01 still loads).
+constexpr char kStateTag[8] = "AVG-02";
+constexpr char kStateTagV1[8] = "AVG-01";
 
 // The lone particle at phase point tq: slip s0 (x, z), drag drive g0 = target u_ac - v_lone (x, z)
 // [m/s], drag coefficient C0 [N s/m]; slip_u = (1 - q_f) u_ac and drive_u = target u_ac [m/s] come
@@ -29,6 +31,17 @@ Lone lone_at(const double* v, double radius, double slip_u, double drive_u, cons
   Lone l{slip_u - vx, -vz, drive_u - vx, -vz, 0.0};
   l.c0 = drag.coefficient(radius, std::hypot(l.s0x, l.s0z));
   return l;
+}
+
+// The deviation's displacement and velocity at the midpoint of a sub-step of length h [s] that
+// starts at displacement o [m] and deviation dv [m/s] and relaxes at rate b [1/s] toward vi
+// (exactly, as the sub-step itself): e[0..2] += w (o + ...), e[3..5] += w dv(h / 2).
+void add_midpoint(float* e, double w, const double o[3], const double dv[3], const double vi[3], double b, double h) {
+  const double half = -std::expm1(-0.5 * b * h), half_lag = half / b;
+  for (int k = 0; k < 3; ++k) {
+    e[k] += w * (o[k] + vi[k] * 0.5 * h + (dv[k] - vi[k]) * half_lag);
+    e[3 + k] += w * (vi[k] + (dv[k] - vi[k]) * (1.0 - half));
+  }
 }
 
 double phase_time(std::size_t q, std::size_t nq, double period) {  // [s] after the period start
@@ -138,9 +151,11 @@ void AveragedIntegrator::integrate(Simulation& sim, int periods, bool commit) {
     slip_u[q] = (1.0 - qf) * u;
     drive_u[q] = target * u;
   }
+  const bool keep = commit && keeps_history();
   if (commit) {
     path_.assign(n * nq * 3, 0.0f);
     path_max_.assign(n, 0.0);
+    if (keep) predicted_.resize(n * nq * 6);
   } else {
     predicted_.assign(n * nq * 6, 0.0f);
   }
@@ -166,16 +181,17 @@ void AveragedIntegrator::integrate(Simulation& sim, int periods, bool commit) {
         // dv relaxes at rate beta toward w + (1 - C0/C) g0 + F/C (docs/averaged.md 3).
         const double vix = r[0] + ratio * l.g0x + r[3] / c, viy = r[1] + r[4] / c, viz = r[2] + ratio * l.g0z + r[5] / c;
         const double one_minus_e = -std::expm1(-b * h), lag = one_minus_e / b;
+        const double vi[3] = {vix, viy, viz}, dv[3] = {dvx, dvy, dvz};
         if (!commit && (m == mid_lo || m == mid_hi)) {
           // The path at the phase point, the sub-step's midpoint, exactly as below over h / 2.
-          const double half = -std::expm1(-0.5 * b * h), half_lag = half / b;
+          const double o[3] = {ox, oy, oz};
+          add_midpoint(&predicted_[(i * nq + q) * 6], mid_weight, o, dv, vi, b, h);
+        } else if (keep && m == periods - 1) {
+          // The history predictor's path: the same, from the start of the step's last period.
+          const double o[3] = {ox - px0, oy - py0, oz - pz0};
           float* e = &predicted_[(i * nq + q) * 6];
-          e[0] += mid_weight * (ox + vix * 0.5 * h + (dvx - vix) * half_lag);
-          e[1] += mid_weight * (oy + viy * 0.5 * h + (dvy - viy) * half_lag);
-          e[2] += mid_weight * (oz + viz * 0.5 * h + (dvz - viz) * half_lag);
-          e[3] += mid_weight * (vix + (dvx - vix) * (1.0 - half));
-          e[4] += mid_weight * (viy + (dvy - viy) * (1.0 - half));
-          e[5] += mid_weight * (viz + (dvz - viz) * (1.0 - half));
+          std::fill(e, e + 6, 0.0f);
+          add_midpoint(e, 1.0, o, dv, vi, b, h);
         }
         ox += vix * h + (dvx - vix) * lag; oy += viy * h + (dvy - viy) * lag; oz += viz * h + (dvz - viz) * lag;
         dvx = vix + (dvx - vix) * (1.0 - one_minus_e);
@@ -214,6 +230,31 @@ void AveragedIntegrator::integrate(Simulation& sim, int periods, bool commit) {
     std::vector<Lone> lone(nq);
     for (std::size_t i = 0; i < n; ++i) one(i, lone);
   }
+  if (keep) history_.keep(p, predicted_, nq * 6);
+}
+
+bool AveragedIntegrator::predict_from_history(const Particles& p, int periods, double period) {
+  const std::size_t n = p.size(), nq = static_cast<std::size_t>(params_.phase_points);
+  if (!keeps_history() || !history_.take(p, nq * 6, predicted_, matched_)) return false;
+  // The kept path is one period's; the step's middle period starts (periods - 1) / 2 periods on,
+  // reached at the start deviation (the straight drift's estimate, as for the predictor).
+  const double lead = 0.5 * (periods - 1) * period;  // [s]
+  for (std::size_t i = 0; i < n; ++i) {
+    const double dv[3] = {dvx_[i], dvy_[i], dvz_[i]};
+    for (std::size_t q = 0; q < nq; ++q) {
+      float* e = &predicted_[(i * nq + q) * 6];
+      if (matched_[i]) {
+        for (int k = 0; k < 3; ++k) e[k] += static_cast<float>(dv[k] * lead);
+      } else {  // merged since: the straight drift at the start deviation
+        const double drift_t = phase_time(q, nq, period) + lead;
+        for (int k = 0; k < 3; ++k) {
+          e[k] = static_cast<float>(dv[k] * drift_t);
+          e[3 + k] = static_cast<float>(dv[k]);
+        }
+      }
+    }
+  }
+  return true;
 }
 
 std::int64_t AveragedIntegrator::advance(Simulation& sim, std::int64_t max_ticks) {
@@ -237,7 +278,7 @@ std::int64_t AveragedIntegrator::advance(Simulation& sim, std::int64_t max_ticks
   sim.update_neighbours();  // may reorder the particles
   look_up_states(sim.particles(), sim.dt());
   sim.capture_step_start();
-  evaluate_phases(sim, periods, false);
+  evaluate_phases(sim, periods, predict_from_history(sim.particles(), periods, sim.dt()));
   for (int k = 0; k < params_.corrections; ++k) {
     integrate(sim, periods, false);  // predict the path
     evaluate_phases(sim, periods, true);
@@ -341,17 +382,22 @@ void AveragedIntegrator::save(std::ostream& out, const Simulation& sim) const {
   write_value(out, next_periods_);
   write_value(out, steps_);
   write_value(out, sim.neighbour_strategy().built_margin());
+  history_.save(out);
 }
 
 void AveragedIntegrator::load(std::istream& in, Simulation& sim) {
   char tag[sizeof kStateTag];
-  if (!in.read(tag, sizeof tag) || !std::equal(tag, tag + sizeof tag, kStateTag))
+  if (!in.read(tag, sizeof tag)) throw std::runtime_error("checkpoint: the averaged integrator's state is missing");
+  const bool v2 = std::equal(tag, tag + sizeof tag, kStateTag);
+  if (!v2 && !std::equal(tag, tag + sizeof tag, kStateTagV1))
     throw std::runtime_error("checkpoint: the averaged integrator's state is missing");
   read_value(in, next_periods_);
   read_value(in, steps_);
   double margin = 0.0;
   read_value(in, margin);
   sim.neighbour_strategy().restore_built_margin(margin);
+  history_ = PathHistory{};
+  if (v2) history_.load(in);  // AVG-01 (no history): the next step predicts on the straight drift
 }
 
 }  // namespace sonodem

@@ -19,14 +19,21 @@
 #include <vector>
 
 #include "core/integrator.hpp"
+#include "core/path_history.hpp"
 #include "core/physics_set.hpp"
 #include "physics/periodic_state.hpp"
 
 namespace sonodem {
 
+// What the first evaluation of a step is made on (docs/averaged.md 2): the straight drift at the
+// deviation of the step start, or the path of the previous step's last period (its converged
+// deviation within the period), which the corrector passes then refine.
+enum class Predictor { straight, history };
+
 struct AveragedParams {
   int phase_points = 16;         // Q: effect evaluations per pass
   int corrections = 3;           // corrector passes: effects re-evaluated on the predicted path
+  Predictor predictor = Predictor::straight;
   int max_periods = 64;          // periods per step at most
   double gap_fraction = 0.05;    // relative drift per step <= this fraction of the smallest surface gap
   double max_step_drift_m = 0.0; // any particle's drift per step at most [m] (Verlet skin); 0 = none
@@ -58,6 +65,10 @@ class AveragedIntegrator final : public Integrator {
   const double* phase_table(const PeriodicState& s, double period_s);
   void evaluate_phases(Simulation& sim, int periods, bool on_predicted_path);
   void integrate(Simulation& sim, int periods, bool commit);
+  // Fills predicted_ for this step from the kept history (particles matched by id and radius;
+  // the others, merged or new, on the straight drift). False when there is no history yet.
+  bool predict_from_history(const Particles& p, int periods, double period_s);
+  bool keeps_history() const { return params_.predictor == Predictor::history; }
 
   AveragedParams params_;
   PeriodicStates states_;
@@ -75,6 +86,11 @@ class AveragedIntegrator final : public Integrator {
   // The last pass's path at the middle period's phase points, per (particle, phase point):
   // displacement since the step start less the lone mean drift [m] (3), deviation dv [m/s] (3).
   std::vector<float> predicted_;
+  // Predictor::history: the path of the last period of the previous step, per (particle, phase
+  // point): displacement since that period's start less the lone mean drift [m] (3), dv [m/s] (3).
+  // It lives in predicted_ during a step, so it costs no memory of its own. Saved in checkpoints.
+  PathHistory history_;
+  std::vector<char> matched_;
   // This step's deviation path within its last period, per (particle, sub-step end): position
   // less the straight chord of the period [m] (3 values); the contact search adds it.
   std::vector<float> path_;              // single precision, as per_phase_

@@ -65,6 +65,10 @@ const std::vector<KeySpec>& case_schema() {
       {"integrator.corrections", FIELD(integrator.corrections), "-",
        "Averaged scheme: corrector passes, each re-evaluating the effects on the path the last pass predicted.",
        closed(0, 16)},
+      {"integrator.predictor", FIELD(integrator.predictor), "",
+       "Averaged scheme: the first evaluation of a step on the straight drift (straight) or on the path of the "
+       "previous step's last period (history).",
+       {}, {"straight", "history"}},
       {"integrator.max_periods", FIELD(integrator.max_periods), "-", "Averaged scheme: periods per step at most.",
        closed(1, 1e6)},
       {"integrator.gap_fraction", FIELD(integrator.gap_fraction), "-",

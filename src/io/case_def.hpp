@@ -66,6 +66,7 @@ struct IntegratorDef {
   std::int64_t steps_per_period = 250;  // resolved schemes
   std::int64_t phase_points = 16;       // averaged: effect evaluations per step Q
   std::int64_t corrections = 3;         // averaged: corrector passes on the predicted path
+  std::string predictor = "straight";   // averaged: "straight" | "history" (docs/averaged.md 2)
   std::int64_t max_periods = 64;        // averaged: periods per step at most
   double gap_fraction = 0.05;           // averaged: relative drift per step / smallest surface gap
   // averaged: width in ln R of the size classes sharing a periodic state; default 0 (exact) for

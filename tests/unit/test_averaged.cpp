@@ -14,6 +14,7 @@
 #include "cases/volume.hpp"
 #include "cases/volume_run.hpp"
 #include "core/averaged_integrator.hpp"
+#include "core/path_history.hpp"
 #include "core/verlet_list.hpp"
 #include "run_helpers.hpp"
 #include "helpers.hpp"
@@ -133,25 +134,76 @@ CaseDef dense_averaged(double t_end) {
 }  // namespace
 
 TEST(Averaged, VolumeStateIndependentOfThreadCount) {
-  const CaseDef def = dense_averaged(0.003);
-  std::uint64_t hash[2];
-  std::int64_t merges[2];
-  for (int k = 0; k < 2; ++k) {
-    omp_set_num_threads(k + 1);
-    Simulation sim = make_volume_simulation(def);
-    sim.run_until(def.t_end());
-    hash[k] = state_hash(sim);
-    merges[k] = sim.counters().merges;
+  for (const char* predictor : {"straight", "history"}) {
+    CaseDef def = dense_averaged(0.003);
+    def.integrator.predictor = predictor;
+    std::uint64_t hash[2];
+    std::int64_t merges[2];
+    for (int k = 0; k < 2; ++k) {
+      omp_set_num_threads(k + 1);
+      Simulation sim = make_volume_simulation(def);
+      sim.run_until(def.t_end());
+      hash[k] = state_hash(sim);
+      merges[k] = sim.counters().merges;
+    }
+    omp_set_num_threads(2);
+    EXPECT_GT(merges[0], 0) << predictor;
+    EXPECT_EQ(merges[0], merges[1]) << predictor;
+    EXPECT_EQ(hash[0], hash[1]) << predictor;
   }
-  omp_set_num_threads(2);
-  EXPECT_GT(merges[0], 0);
-  EXPECT_EQ(merges[0], merges[1]);
-  EXPECT_EQ(hash[0], hash[1]);
 }
 
 TEST(Averaged, VolumeResumeEqualsUninterrupted) {
-  const auto full = test::expect_resume_equals_uninterrupted(dense_averaged(0.004), 2, 4, "sonodem_test_resume_averaged");
-  std::filesystem::remove_all(full.parent_path());
+  // With the history predictor the kept path travels in the checkpoint (AVG-02): a resume that
+  // lost it would predict the next step on the straight drift and differ in the last digits.
+  for (const char* predictor : {"straight", "history"}) {
+    CaseDef def = dense_averaged(0.004);
+    def.integrator.predictor = predictor;
+    const auto full = test::expect_resume_equals_uninterrupted(def, 2, 4, std::string("sonodem_test_resume_averaged_") + predictor);
+    std::filesystem::remove_all(full.parent_path());
+  }
+}
+
+TEST(Averaged, HistoryPredictorChangesTheResultAndKeepsItsMerges) {
+  // The history predictor is a different first evaluation, not a relabelled straight one: the
+  // state differs; merges (whose particles start without a history) happen in both.
+  std::uint64_t hash[2];
+  std::int64_t merges[2];
+  int k = 0;
+  for (const char* predictor : {"straight", "history"}) {
+    CaseDef def = dense_averaged(0.003);
+    def.integrator.predictor = predictor;
+    Simulation sim = make_volume_simulation(def);
+    sim.run_until(def.t_end());
+    hash[k] = state_hash(sim);
+    merges[k++] = sim.counters().merges;
+  }
+  EXPECT_NE(hash[0], hash[1]);
+  EXPECT_GT(merges[1], 0);
+}
+
+TEST(PathHistory, FollowsItsParticlesThroughMergesAndReordering) {
+  // Four particles with ids 10..13 keep paths of width 2; then 11 is absorbed, 12 merges (keeps
+  // its id, grows), and the rest are reordered: the paths follow by id, the grown one is unmatched.
+  Particles p;
+  for (int k = 0; k < 4; ++k) p.push_back({}, {}, 1e-6 * (k + 1), 1000.0, 10 + k);
+  std::vector<float> paths = {0, 0.5f, 1, 1.5f, 2, 2.5f, 3, 3.5f};
+  PathHistory h;
+  h.keep(p, paths, 2);
+  EXPECT_TRUE(paths.empty());
+  Particles q;
+  q.push_back({}, {}, 1e-6 * 4, 1000.0, 13);
+  q.push_back({}, {}, 3.5e-6, 1000.0, 12);
+  q.push_back({}, {}, 1e-6 * 1, 1000.0, 10);
+  std::vector<char> matched;
+  ASSERT_FALSE(h.take(q, 3, paths, matched));  // another width: no history
+  ASSERT_TRUE(h.take(q, 2, paths, matched));
+  ASSERT_EQ(paths.size(), 6u);
+  EXPECT_EQ(matched, (std::vector<char>{1, 0, 1}));
+  EXPECT_EQ(paths[0], 3.0f); EXPECT_EQ(paths[1], 3.5f);
+  EXPECT_EQ(paths[4], 0.0f); EXPECT_EQ(paths[5], 0.5f);
+  EXPECT_FALSE(h.ready());  // taken once
+  EXPECT_FALSE(h.take(q, 2, paths, matched));
 }
 
 TEST(Averaged, ListHoldsEveryPairThatItsOscillationCanBringWithinReach) {

@@ -89,13 +89,19 @@ TEST(Table1, PrescribedEntrainmentBracketsThePaperAtLowFrequency) {
   }
 }
 
-// The period-averaged integrator against the resolved exponential scheme (n = 250), both
-// tangential conventions and with the viscous radiation pressure: every row where the pair meets
-// within 5 %, the mean within 3 %, and the same rows meet (docs/averaged.md 5).
-TEST(Table1, AveragedSchemeWithinFivePercentOfResolved) {
+namespace {
+std::vector<std::string> joined(std::vector<std::string> a, const std::vector<std::string>& b) {
+  a.insert(a.end(), b.begin(), b.end());
+  return a;
+}
+
+// The period-averaged integrator (with the settings `averaged`) against the resolved exponential
+// scheme (n = 250), both tangential conventions and with the viscous radiation pressure: every row
+// where the pair meets within 5 %, the mean within 3 %, and the same rows meet (docs/averaged.md 5).
+void expect_within_five_percent_of_resolved(const std::vector<std::string>& averaged_sets) {
   for (const char* convention : {"wake.tangential=paper", "wake.tangential=oseen", "radiation_pressure.enabled=true"}) {
     const auto resolved = run_all({convention});
-    const auto averaged = run_all({convention, "integrator.scheme=averaged"});
+    const auto averaged = run_all(joined({convention}, averaged_sets));
     double sum = 0.0;
     int met = 0;
     for (std::size_t k = 0; k < resolved.size(); ++k) {
@@ -116,9 +122,9 @@ TEST(Table1, AveragedSchemeWithinFivePercentOfResolved) {
 // n = 250 is itself up to 5 % early. The averaged scheme's predictor-corrector converges to the
 // resolved scheme's fine-step limit (n = 4000): every row within 2 %, the mean within 1 %
 // (docs/averaged.md 5).
-TEST(Table1, AveragedSchemeWithRadiationPressureMatchesTheFineResolvedStep) {
+void expect_radiation_pressure_at_the_fine_resolved_step(const std::vector<std::string>& averaged_sets) {
   const auto resolved = run_all({"radiation_pressure.enabled=true", "integrator.steps_per_period=4000"});
-  const auto averaged = run_all({"radiation_pressure.enabled=true", "integrator.scheme=averaged"});
+  const auto averaged = run_all(joined({"radiation_pressure.enabled=true"}, averaged_sets));
   double sum = 0.0;
   for (std::size_t k = 0; k < resolved.size(); ++k) {
     ASSERT_TRUE(resolved[k].agglomerated && averaged[k].agglomerated) << "row " << k + 1;
@@ -127,4 +133,26 @@ TEST(Table1, AveragedSchemeWithRadiationPressureMatchesTheFineResolvedStep) {
     sum += dev;
   }
   EXPECT_LT(std::abs(sum / static_cast<double>(resolved.size())), 0.01);
+}
+
+// The history predictor (docs/averaged.md 2) starts each step from the previous period's path:
+// one corrector pass (2 Q evaluations per step instead of 4 Q) is to meet the same targets.
+const std::vector<std::string> kHistoryOneCorrection = {"integrator.scheme=averaged", "integrator.predictor=history",
+                                                        "integrator.corrections=1"};
+}  // namespace
+
+TEST(Table1, AveragedSchemeWithinFivePercentOfResolved) {
+  expect_within_five_percent_of_resolved({"integrator.scheme=averaged"});
+}
+
+TEST(Table1, AveragedSchemeWithRadiationPressureMatchesTheFineResolvedStep) {
+  expect_radiation_pressure_at_the_fine_resolved_step({"integrator.scheme=averaged"});
+}
+
+TEST(Table1, HistoryPredictorWithOneCorrectionWithinFivePercentOfResolved) {
+  expect_within_five_percent_of_resolved(kHistoryOneCorrection);
+}
+
+TEST(Table1, HistoryPredictorWithRadiationPressureMatchesTheFineResolvedStep) {
+  expect_radiation_pressure_at_the_fine_resolved_step(kHistoryOneCorrection);
 }
