@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The averaged and the resolved scheme side by side in one run: the 145 dB, 333-particle fly-ash
 # volume to T_END (default 0.2 s), wall time, pair evaluations and N/N0 of each; the averaged
-# scheme once per value in CORRECTIONS (integrator.corrections, default "3": the default only).
+# scheme once per value in CORRECTIONS (integrator.corrections, default "3": the default only; "hK":
+# the history predictor with K corrections, docs/averaged.md 2).
 # Usage: bench/averaged_vs_resolved.sh [SONODEM] [T_END] [CONVENTION] [CORRECTIONS...]
 set -euo pipefail
 prog=${1:-build/sonodem}
@@ -27,6 +28,10 @@ run() {  # label, then the --set arguments
 }
 run exponential --set integrator.scheme=exponential
 for k in "${corrections[@]}"; do
-  run "averaged-c$k" --set integrator.scheme=averaged --set integrator.corrections="$k"
+  if [[ $k == h* ]]; then
+    run "averaged-$k" --set integrator.scheme=averaged --set integrator.predictor=history --set integrator.corrections="${k#h}"
+  else
+    run "averaged-c$k" --set integrator.scheme=averaged --set integrator.corrections="$k"
+  fi
 done
 rm -rf "$out"

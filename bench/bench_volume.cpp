@@ -80,3 +80,8 @@ static void BM_Period142dB2664_AveragedPredictorOnly(benchmark::State& s) {
   run_periods(s, "142dB_2664_a432.toml", {"wake.tangential=oseen", "integrator.scheme=averaged", "integrator.corrections=0"});
 }
 BENCHMARK(BM_Period142dB2664_AveragedPredictorOnly)->Unit(benchmark::kMillisecond)->MinTime(3.0);
+static void BM_Period142dB2664_AveragedHistoryOneCorrection(benchmark::State& s) {
+  run_periods(s, "142dB_2664_a432.toml",
+              {"wake.tangential=oseen", "integrator.scheme=averaged", "integrator.predictor=history", "integrator.corrections=1"});
+}
+BENCHMARK(BM_Period142dB2664_AveragedHistoryOneCorrection)->Unit(benchmark::kMillisecond)->MinTime(3.0);

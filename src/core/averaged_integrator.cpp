@@ -313,6 +313,14 @@ std::vector<ContactPair> AveragedIntegrator::contacts(const Simulation& sim, dou
   double allowed = static_cast<double>(params_.max_periods);  // periods for the next step
   double first = std::numeric_limits<double>::max();
   std::vector<ContactPair> touching;
+  // cos and sin of omega tau at the samples of a period, shared by every pair (one frequency).
+  const double omega = n > 0 ? state_of_[0]->omega : 0.0;
+  std::vector<double> cos_at(samples + 1), sin_at(samples + 1);
+  for (int k = 1; k <= samples; ++k) {
+    const double x = omega * (period * k / samples);
+    cos_at[k] = std::cos(x);
+    sin_at[k] = std::sin(x);
+  }
   auto test = [&](std::uint32_t i, std::uint32_t j) {
     const Vec3 d0 = box.minimum_image(Vec3{st.x[i] - st.x[j], st.y[i] - st.y[j], st.z[i] - st.z[j]});
     const Vec3 move = Vec3{p.x[i] - st.x[i], p.y[i] - st.y[i], p.z[i] - st.z[i]} -
@@ -332,8 +340,8 @@ std::vector<ContactPair> AveragedIntegrator::contacts(const Simulation& sim, dou
       for (int k = 1; k <= samples; ++k) {
         const double tau = period * k / samples;
         double xi, zi, xj, zj;
-        si.displacement(tau, xi, zi);
-        sj.displacement(tau, xj, zj);
+        si.displacement_at(cos_at[k], sin_at[k], xi, zi);
+        sj.displacement_at(cos_at[k], sin_at[k], xj, zj);
         const double f = (m + static_cast<double>(k) / samples) / periods_;
         const Vec3 cur = d0 + f * move + Vec3{xi - xj, 0.0, zi - zj} + path_offset(i, tau / period) -
                          path_offset(j, tau / period);

@@ -19,9 +19,9 @@ double series(const std::vector<double>& c, double x) {
   }
   return sum;
 }
-// Integral over [0, t] of the series less its mean: sum_h (a_h sin(h x) + b_h (1 - cos(h x))) / (h omega).
-double series_integral(const std::vector<double>& c, double x, double omega) {
-  const double c1 = std::cos(x), s1 = std::sin(x);
+// Integral over [0, t] of the series less its mean: sum_h (a_h sin(h x) + b_h (1 - cos(h x))) / (h omega),
+// from c1 = cos x and s1 = sin x.
+double series_integral(const std::vector<double>& c, double c1, double s1, double omega) {
   double ch = 1.0, sh = 0.0, sum = 0.0;
   int h = 1;
   for (std::size_t k = 1; k + 1 < c.size(); k += 2, ++h) {
@@ -42,9 +42,13 @@ void PeriodicState::velocity(double t, double& vx, double& vz) const {
 
 void PeriodicState::displacement(double t, double& xi_x, double& xi_z) const {
   const double x = omega * t;
+  displacement_at(std::cos(x), std::sin(x), xi_x, xi_z);
+}
+
+void PeriodicState::displacement_at(double cos_x, double sin_x, double& xi_x, double& xi_z) const {
   // The lab x velocity is v_int_x + q_p u_ac: the imposed part only changes the first harmonic.
-  xi_x = series_integral(cx, x, omega) + (lab_shift_a1 * std::sin(x) + lab_shift_b1 * (1.0 - std::cos(x))) / omega;
-  xi_z = series_integral(cz, x, omega);
+  xi_x = series_integral(cx, cos_x, sin_x, omega) + (lab_shift_a1 * sin_x + lab_shift_b1 * (1.0 - cos_x)) / omega;
+  xi_z = series_integral(cz, cos_x, sin_x, omega);
 }
 
 double relative_swing(const PeriodicState& a, const PeriodicState& b) {
@@ -115,17 +119,25 @@ PeriodicState PeriodicStates::compute(double radius, double density) const {
     const double mass = density * sphere_volume(radius), a_b = body_acceleration(density);
     constexpr int kSub = 512;
     const double period = 2.0 * kPi / omega, h = period / kSub;
-    auto beta = [&](double vx, double vz, double t) {
-      const double sx = (1.0 - qf) * a * std::sin(omega * t + phi0) - vx;
+    // sin and cos of the phase omega t + phi0 at each sub-step's start, midpoint and end: the same
+    // in every period, so computed once (they were most of the cost of a state).
+    struct Phase { double sin_x, cos_x; };
+    std::vector<Phase> at(3 * kSub);
+    for (int k = 0; k < kSub; ++k) {
+      const double t = k * h;
+      const double x[3] = {omega * t + phi0, omega * (t + 0.5 * h) + phi0, omega * (t + h) + phi0};
+      for (int j = 0; j < 3; ++j) at[3 * k + j] = {std::sin(x[j]), std::cos(x[j])};
+    }
+    auto beta = [&](double vx, double vz, const Phase& ph) {
+      const double sx = (1.0 - qf) * a * ph.sin_x - vx;
       return drag_.coefficient(radius, std::hypot(sx, vz)) / mass;
     };
-    auto forced = [&](double b, double t) {  // periodic particular solution of dv/dt = b (target u - v)
-      const double x = omega * t + phi0;
-      return target * a * b / (b * b + omega * omega) * (b * std::sin(x) - omega * std::cos(x));
+    auto forced = [&](double b, const Phase& ph) {  // periodic particular solution of dv/dt = b (target u - v)
+      return target * a * b / (b * b + omega * omega) * (b * ph.sin_x - omega * ph.cos_x);
     };
-    auto advance = [&](double& vx, double& vz, double t, double dt, double b) {
+    auto advance = [&](double& vx, double& vz, const Phase& from, const Phase& to, double dt, double b) {
       const double e = std::exp(-b * dt), vz_inf = a_b / b;
-      vx = forced(b, t + dt) + (vx - forced(b, t)) * e;
+      vx = forced(b, to) + (vx - forced(b, from)) * e;
       vz = vz_inf + (vz - vz_inf) * e;
     };
     double vx = s.cx[1], vz = s.cz[0];  // the Stokes state at t = 0 (cos coefficient a_1)
@@ -133,11 +145,11 @@ PeriodicState PeriodicStates::compute(double radius, double density) const {
     for (int period_count = 0; period_count < 2000; ++period_count) {
       const double vx0 = vx, vz0 = vz;
       for (int k = 0; k < kSub; ++k) {
-        const double t = k * h;
+        const Phase &start = at[3 * k], &mid = at[3 * k + 1], &end = at[3 * k + 2];
         sx[k] = vx; sz[k] = vz;
         double mx = vx, mz = vz;
-        advance(mx, mz, t, 0.5 * h, beta(vx, vz, t));
-        advance(vx, vz, t, h, beta(mx, mz, t + 0.5 * h));
+        advance(mx, mz, start, mid, 0.5 * h, beta(vx, vz, start));
+        advance(vx, vz, start, end, h, beta(mx, mz, mid));
       }
       const double change = std::hypot(vx - vx0, vz - vz0);
       if (period_count > 0 && change <= 1e-14 * (std::abs(a) + std::abs(vz)) + 1e-300) break;

@@ -37,6 +37,8 @@ struct PeriodicState {
   void velocity(double t_s, double& vx, double& vz) const;
   // Lab displacement since the start of the period, less the mean drift: xi(t) [m].
   void displacement(double t_s, double& xi_x, double& xi_z) const;
+  // The same from cos and sin of omega t (a caller sampling many states at one t shares them).
+  void displacement_at(double cos_x, double sin_x, double& xi_x, double& xi_z) const;
   // Mean lab velocity [m/s] (x: zero by symmetry; z: the settling velocity in the sound field).
   double mean_x() const { return cx[0]; }
   double mean_z() const { return cz[0]; }
