@@ -75,6 +75,26 @@ same "$work/avg1" "$work/avg_stop" "averaged scheme, stopped on 2 ranks, resumed
 echo "averaged scheme on 1, 2, 3 ranks${serial:+ and the single-machine build}: identical ($merges merges); stopped on 2, resumed on 3: identical"
 passed=$((passed + 1))
 
+# The history predictor (its kept paths travel in the checkpoint): 2 ranks against the
+# single-machine build, and stopped on 2 ranks, resumed on 3.
+hist=("${avg[@]}" --set integrator.predictor=history --set integrator.corrections=1)
+"${mpi[@]}" -np 1 "$prog" run "$case" -o "$work/hist1" -q "${hist[@]}" > /dev/null 2>&1
+"${mpi[@]}" -np 2 "$prog" run "$case" -o "$work/hist2" -q "${hist[@]}" > /dev/null 2>&1
+same "$work/hist1" "$work/hist2" "history predictor, 2 ranks against 1"
+if [ -n "$serial" ]; then
+  OMP_NUM_THREADS=2 "$serial" run "$case" -o "$work/hist_serial" -q "${hist[@]}" > /dev/null
+  same "$work/hist1" "$work/hist_serial" "history predictor, single-machine build against MPI"
+fi
+set +e
+"${mpi[@]}" -np 2 "$prog" run "$case" -o "$work/hist_stop" -q --interrupt-at-step 10 "${hist[@]}" > /dev/null 2>&1
+rc=$?
+set -e
+[ "$rc" -eq 130 ] || { echo "FAIL: interrupted history-predictor run exited $rc, expected 130"; exit 1; }
+"${mpi[@]}" -np 3 "$prog" resume "$work/hist_stop" -q > /dev/null 2>&1
+same "$work/hist1" "$work/hist_stop" "history predictor, stopped on 2 ranks, resumed on 3"
+echo "history predictor on 1 and 2 ranks${serial:+ and the single-machine build}: identical; stopped on 2, resumed on 3: identical"
+passed=$((passed + 1))
+
 # A real SIGTERM to one rank process of 4 (not to mpirun): all stop with a checkpoint.
 "${mpi[@]}" -np 4 "$prog" run "$case" -o "$work/term" -q "${sets[@]}" --set run.t_end=0.2 > "$work/term.log" 2>&1 &
 launcher=$!
