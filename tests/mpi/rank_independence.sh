@@ -19,6 +19,18 @@ same() {  # same DIR_A DIR_B LABEL
     cmp -s "$1/$f" "$2/$f" || { echo "FAIL: $3: $f differs"; exit 1; }
   done
 }
+# A 2-rank run stopped by a signal at step 10 and resumed on 3 ranks gives the files of REF_DIR.
+stop_and_resume() {  # REF_DIR DIR LABEL SETS...
+  local ref=$1 dir=$2 label=$3 rc
+  shift 3
+  set +e
+  "${mpi[@]}" -np 2 "$prog" run "$case" -o "$dir" -q --interrupt-at-step 10 "$@" > /dev/null 2>&1
+  rc=$?
+  set -e
+  [ "$rc" -eq 130 ] || { echo "FAIL: interrupted 2-rank run ($label) exited $rc, expected 130"; exit 1; }
+  "${mpi[@]}" -np 3 "$prog" resume "$dir" -q > /dev/null 2>&1
+  same "$ref" "$dir" "$label, stopped on 2 ranks, resumed on 3"
+}
 passed=0
 for np in 1 2 3 4; do
   "${mpi[@]}" -np $np "$prog" run "$case" -o "$work/np$np" -q "${sets[@]}" > "$work/np$np.log" 2>&1
@@ -65,13 +77,7 @@ if [ -n "$serial" ]; then
   OMP_NUM_THREADS=2 "$serial" run "$case" -o "$work/avg_serial" -q "${avg[@]}" > /dev/null
   same "$work/avg1" "$work/avg_serial" "averaged scheme, single-machine build against MPI"
 fi
-set +e
-"${mpi[@]}" -np 2 "$prog" run "$case" -o "$work/avg_stop" -q --interrupt-at-step 10 "${avg[@]}" > /dev/null 2>&1
-rc=$?
-set -e
-[ "$rc" -eq 130 ] || { echo "FAIL: interrupted averaged 2-rank run exited $rc, expected 130"; exit 1; }
-"${mpi[@]}" -np 3 "$prog" resume "$work/avg_stop" -q > /dev/null 2>&1
-same "$work/avg1" "$work/avg_stop" "averaged scheme, stopped on 2 ranks, resumed on 3"
+stop_and_resume "$work/avg1" "$work/avg_stop" "averaged scheme" "${avg[@]}"
 echo "averaged scheme on 1, 2, 3 ranks${serial:+ and the single-machine build}: identical ($merges merges); stopped on 2, resumed on 3: identical"
 passed=$((passed + 1))
 
@@ -85,13 +91,7 @@ if [ -n "$serial" ]; then
   OMP_NUM_THREADS=2 "$serial" run "$case" -o "$work/hist_serial" -q "${hist[@]}" > /dev/null
   same "$work/hist1" "$work/hist_serial" "history predictor, single-machine build against MPI"
 fi
-set +e
-"${mpi[@]}" -np 2 "$prog" run "$case" -o "$work/hist_stop" -q --interrupt-at-step 10 "${hist[@]}" > /dev/null 2>&1
-rc=$?
-set -e
-[ "$rc" -eq 130 ] || { echo "FAIL: interrupted history-predictor run exited $rc, expected 130"; exit 1; }
-"${mpi[@]}" -np 3 "$prog" resume "$work/hist_stop" -q > /dev/null 2>&1
-same "$work/hist1" "$work/hist_stop" "history predictor, stopped on 2 ranks, resumed on 3"
+stop_and_resume "$work/hist1" "$work/hist_stop" "history predictor" "${hist[@]}"
 echo "history predictor on 1 and 2 ranks${serial:+ and the single-machine build}: identical; stopped on 2, resumed on 3: identical"
 passed=$((passed + 1))
 
