@@ -45,8 +45,8 @@ bench: build
 # The averaged scheme against the resolved one: Table 1 in both conventions (the test), then the
 # 333-particle volume side by side (minutes).
 validate-averaged: build
-	./build/tests/sonodem_validation --gtest_filter='Table1.AveragedSchemeWithinFivePercentOfResolved'
-	./bench/averaged_vs_resolved.sh build/sonodem 0.2 paper
+	./build/tests/sonodem_validation --gtest_filter='Table1.AveragedScheme*:Table1.HistoryPredictor*'
+	./bench/averaged_vs_resolved.sh build/sonodem 0.2 paper 3 h1
 
 # MPI build (docs/mpi.md): build-mpi/sonodem, run as mpirun -np 4 build-mpi/sonodem run CASE.toml.
 # Its tests compare with the single-machine build/sonodem when that exists.
