@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Summary of scripts/streaming_volume_study.sh: N/N0 at chosen times per cutoff a and seed,
 the seed mean and spread per a, and a plot of N/N0(t) (mean and range over the seeds per a).
-Usage: streaming_study_summary.py OUT_DIR"""
+Usage: streaming_study_summary.py OUT_DIR [TITLE_SUFFIX] (for example the integrator settings)"""
 import csv
 import pathlib
 import re
@@ -9,6 +9,7 @@ import statistics
 import sys
 
 out = pathlib.Path(sys.argv[1])
+suffix = f"\n{sys.argv[2]}" if len(sys.argv) > 2 else ""
 runs = {}
 for d in sorted(out.glob("a*_seed*")):
     m = re.fullmatch(r"a(\d+)_seed(\d+)", d.name)
@@ -56,7 +57,7 @@ ax.plot([6.0], [0.5], "k*", markersize=10, label="paper, 145 dB: about 0.5 after
 ax.set_xlabel("t [s]")
 ax.set_ylabel("N / N0")
 ax.set_ylim(0, 1.05)
-ax.set_title("145 dB, 333 particles, streaming wake: mean and range over seeds")
+ax.set_title("145 dB, 333 particles, streaming wake: mean and range over seeds" + suffix)
 ax.legend()
 fig.tight_layout()
 fig.savefig(out / "n_over_n0.png", dpi=120)
