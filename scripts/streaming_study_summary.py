@@ -43,6 +43,8 @@ try:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 except ImportError:
+    print("matplotlib is not installed for this Python: summary.csv written, no plot "
+          "(run with /usr/bin/python3 after ./scripts/install-deps.sh)", file=sys.stderr)
     sys.exit(0)
 fig, ax = plt.subplots(figsize=(7, 4.5))
 for a in sorted({k[0] for k in runs}):
