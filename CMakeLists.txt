@@ -61,6 +61,9 @@ add_library(sonodem_core
   src/core/contact.cpp
   src/core/integrator.cpp
   src/core/averaged_integrator.cpp
+  src/core/close_pairs.cpp
+  src/core/averaged_close_pairs.cpp
+  src/core/averaged_contacts.cpp
   src/core/path_history.cpp
   src/physics/periodic_state.cpp
   src/core/simulation.cpp

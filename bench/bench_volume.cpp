@@ -76,6 +76,11 @@ static void BM_Period142dB2664_Averaged(benchmark::State& s) {
   run_periods(s, "142dB_2664_a432.toml", {"wake.tangential=oseen", "integrator.scheme=averaged"});
 }
 BENCHMARK(BM_Period142dB2664_Averaged)->Unit(benchmark::kMillisecond)->MinTime(3.0);
+// The default without its close-pair sub-points (docs/averaged.md 2): what they cost.
+static void BM_Period142dB2664_AveragedWithoutClosePairs(benchmark::State& s) {
+  run_periods(s, "142dB_2664_a432.toml", {"wake.tangential=oseen", "integrator.scheme=averaged", "integrator.close_pair_points=1"});
+}
+BENCHMARK(BM_Period142dB2664_AveragedWithoutClosePairs)->Unit(benchmark::kMillisecond)->MinTime(3.0);
 static void BM_Period142dB2664_AveragedPredictorOnly(benchmark::State& s) {
   run_periods(s, "142dB_2664_a432.toml", {"wake.tangential=oseen", "integrator.scheme=averaged", "integrator.corrections=0"});
 }

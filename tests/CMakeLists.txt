@@ -31,6 +31,7 @@ add_executable(sonodem_unit
   unit/test_streaming.cpp
   unit/test_streaming_wake.cpp
   unit/test_averaged.cpp
+  unit/test_close_pairs.cpp
   unit/test_parallel.cpp
 )
 target_link_libraries(sonodem_unit PRIVATE sonodem_config sonodem_core GTest::gtest_main)

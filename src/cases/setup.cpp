@@ -65,6 +65,8 @@ std::unique_ptr<Integrator> make_integrator(const CaseDef& def, const PhysicsSet
   p.corrections = static_cast<int>(def.integrator.corrections);
   p.predictor = def.integrator.predictor == "history" ? Predictor::history : Predictor::straight;
   p.state_class_width = def.state_class_width();
+  p.close_pairs.points = static_cast<int>(def.integrator.close_pair_points);
+  p.close_pairs.sweep_fraction = def.integrator.close_pair_sweep;
   p.max_step_drift_m = max_step_drift_m;
   return std::make_unique<AveragedIntegrator>(p, physics);
 }

@@ -4,16 +4,17 @@
 #include <cmath>
 #include <limits>
 
+#include "core/averaged_phase.hpp"
 #include "core/serialize.hpp"
 #include "core/simulation.hpp"
 
 namespace sonodem {
 
+using averaged::kPerPhase;
+using averaged::phase_time;
+using averaged::tabulate;
+
 namespace {
-// Per (particle, phase point): wake w (3) [m/s], pair force F (3) [N]. The lone particle's values
-// there follow from its size alone and are recomputed (lone_at) rather than stored: 6 doubles per
-// phase point instead of 11 (issue 8, memory).
-constexpr std::size_t kPerPhase = 6;
 constexpr std::size_t kParallelThreshold = 256;
 // The integrator's block in a checkpoint; AVG-02 adds the path history (AVG-01 still loads).
 constexpr char kStateTag[8] = "AVG-02";
@@ -44,9 +45,17 @@ void add_midpoint(float* e, double w, const double o[3], const double dv[3], con
   }
 }
 
-double phase_time(std::size_t q, std::size_t nq, double period) {  // [s] after the period start
-  return (static_cast<double>(q) + 0.5) * period / static_cast<double>(nq);
+// The path at a phase point: the midpoint of the sub-step (add_midpoint) or, with `midpoint`
+// false, its start (o, dv themselves).
+void record_path(float* e, double w, const double o[3], const double dv[3], const double vi[3], double b, double h,
+                 bool midpoint) {
+  if (midpoint) return add_midpoint(e, w, o, dv, vi, b, h);
+  for (int k = 0; k < 3; ++k) {
+    e[k] += w * o[k];
+    e[3 + k] += w * dv[k];
+  }
 }
+
 }  // namespace
 
 AveragedIntegrator::AveragedIntegrator(const AveragedParams& params, const PhysicsSet& physics)
@@ -54,17 +63,7 @@ AveragedIntegrator::AveragedIntegrator(const AveragedParams& params, const Physi
 
 const double* AveragedIntegrator::phase_table(const PeriodicState& s, double period) {
   auto [it, fresh] = tables_.try_emplace(&s);
-  if (fresh) {
-    const std::size_t nq = static_cast<std::size_t>(params_.phase_points);
-    std::vector<double>& t = it->second;
-    t.resize(4 * nq + 2);
-    for (std::size_t q = 0; q < nq; ++q) {
-      const double tq = phase_time(q, nq, period);
-      s.velocity(tq, t[4 * q], t[4 * q + 1]);
-      s.displacement(tq, t[4 * q + 2], t[4 * q + 3]);
-    }
-    s.velocity(0.0, t[4 * nq], t[4 * nq + 1]);
-  }
+  if (fresh) tabulate(s, period, static_cast<std::size_t>(params_.phase_points), it->second);
   return it->second.data();
 }
 
@@ -73,10 +72,18 @@ void AveragedIntegrator::look_up_states(const Particles& p, double period) {
   state_of_.resize(n);
   table_of_.resize(n);
   dvx_.resize(n); dvy_.resize(n); dvz_.resize(n);
+  amplitude_.resize(4 * n);
   for (std::size_t i = 0; i < n; ++i) {
     const PeriodicState& s = states_.get(p.radius[i], p.density[i]);
     state_of_[i] = &s;
     table_of_[i] = phase_table(s, period);
+    // First harmonic of the displacement, (a cos + b sin) / omega integrated: (b, -a) / omega [m].
+    double* a = &amplitude_[4 * i];
+    const bool harmonic = s.cx.size() >= 3 && s.cz.size() >= 3 && s.omega > 0.0;
+    a[0] = harmonic ? (s.cx[2] + s.lab_shift_b1) / s.omega : 0.0;
+    a[1] = harmonic ? -(s.cx[1] + s.lab_shift_a1) / s.omega : 0.0;
+    a[2] = harmonic ? s.cz[2] / s.omega : 0.0;
+    a[3] = harmonic ? -s.cz[1] / s.omega : 0.0;
     const double* start = table_of_[i] + 4 * nq;  // the lone state at the start of a period
     dvx_[i] = p.vx[i] - start[0]; dvy_[i] = p.vy[i]; dvz_[i] = p.vz[i] - start[1];
   }
@@ -95,6 +102,8 @@ void AveragedIntegrator::evaluate_phases(Simulation& sim, int periods, bool on_p
   phase_ = p;
   slip_x_.resize(n); slip_y_.resize(n); slip_z_.resize(n);
   per_phase_.resize(n * nq * kPerPhase);
+  held_.resize(close_.members().size() * 6);
+  fine_.resize(close_.members().size() * nq * static_cast<std::size_t>(fine_points()) * kPerPhase);
   EffectSums sums;
   for (std::size_t q = 0; q < nq; ++q) {
     const double tq = phase_time(q, nq, period);
@@ -118,6 +127,10 @@ void AveragedIntegrator::evaluate_phases(Simulation& sim, int periods, bool on_p
       slip_x_[i] = (1.0 - qf) * u - phase_.vx[i];
       slip_y_[i] = -phase_.vy[i];
       slip_z_[i] = -phase_.vz[i];
+      if (const std::int64_t m = close_.slot(i); m >= 0) {  // its close pairs' sub-points hold this deviation
+        double* hd = &held_[6 * static_cast<std::size_t>(m)];
+        hd[0] = ox; hd[1] = oy; hd[2] = oz; hd[3] = dvx; hd[4] = dvy; hd[5] = dvz;
+      }
     }
     sums.reset(n);
     const EffectContext ctx{phase_, sim.neighbour_list(), sim.box(), ps.gas, ps.drag, ps.field, t0 + tq, u,
@@ -125,6 +138,7 @@ void AveragedIntegrator::evaluate_phases(Simulation& sim, int periods, bool on_p
     for (const auto& effect : ps.effects) effect->accumulate(ctx, sums);
     if (WorkShare* share = sim.work_share()) share->share_sums(sums);  // the other ranks' rows (MPI)
     sim.mutable_counters().pair_evaluations += sums.pair_evaluations;
+    if (close_.any()) evaluate_close(sim, q, periods, on_predicted_path, sums);
     for (std::size_t i = 0; i < n; ++i) {
       float* r = &per_phase_[(i * nq + q) * kPerPhase];
       // The body forces are in the lone state already: F is what the pair effects add.
@@ -152,63 +166,94 @@ void AveragedIntegrator::integrate(Simulation& sim, int periods, bool commit) {
     drive_u[q] = target * u;
   }
   const bool keep = commit && keeps_history();
+  const std::size_t n_fine = close_.members().size() * nq * static_cast<std::size_t>(fine_points());
   if (commit) {
     path_.assign(n * nq * 3, 0.0f);
+    fine_path_.assign(n_fine * 3, 0.0f);
     path_max_.assign(n, 0.0);
     if (keep) predicted_.resize(n * nq * 6);
   } else {
     predicted_.assign(n * nq * 6, 0.0f);
+    fine_predicted_.assign(n_fine * 6, 0.0f);
+    fine_predicted_valid_ = close_.any();
   }
   // The middle period of the step (the mean of the two middle ones for an even count), where the
   // corrector evaluates the effects.
   const int mid_lo = (periods - 1) / 2, mid_hi = periods / 2;
   const double mid_weight = mid_lo == mid_hi ? 1.0 : 0.5;
+  // Members of close pairs are integrated over K sub-steps per interval with their sub-point
+  // effects (evaluate_close); the path is still recorded at the Q phase points and interval ends.
+  const std::size_t k_points = static_cast<std::size_t>(fine_points()), nf = nq * k_points;
+  std::vector<double> fine_slip_u(k_points > 1 ? nf : 0), fine_drive_u(k_points > 1 ? nf : 0);
+  for (std::size_t f = 0; k_points > 1 && f < nf; ++f) {
+    const double u = ps.field.velocity(sim.time() + phase_time(f, nf, period));
+    fine_slip_u[f] = (1.0 - qf) * u;
+    fine_drive_u[f] = target * u;
+  }
   auto one = [&](std::size_t i, std::vector<Lone>& lone) {
     const PeriodicState& s = *state_of_[i];
     const double radius = p.radius[i], inv_mass = 1.0 / p.mass(i);
     const double* tab = table_of_[i];
-    for (std::size_t q = 0; q < nq; ++q) lone[q] = lone_at(tab + 4 * q, radius, slip_u[q], drive_u[q], drag);
+    const std::int64_t member = close_.slot(i);
+    const std::size_t sub = member >= 0 ? k_points : 1, ns = nq * sub;
+    const double hs = h / static_cast<double>(sub);
+    const float* effects = member >= 0 ? &fine_[static_cast<std::size_t>(member) * nf * kPerPhase]
+                                       : &per_phase_[i * nq * kPerPhase];
+    if (member >= 0) {
+      for (std::size_t f = 0; f < nf; ++f)
+        lone[f] = lone_at(fine_table_of_[i] + 4 * f, radius, fine_slip_u[f], fine_drive_u[f], drag);
+    } else {
+      for (std::size_t q = 0; q < nq; ++q) lone[q] = lone_at(tab + 4 * q, radius, slip_u[q], drive_u[q], drag);
+    }
     double dvx = dvx_[i], dvy = dvy_[i], dvz = dvz_[i], ox = 0.0, oy = 0.0, oz = 0.0;
     const int last = commit ? periods : mid_hi + 1;  // a prediction needs only the middle period
     for (int m = 0; m < last; ++m) {
       const double px0 = ox, py0 = oy, pz0 = oz;  // displacement at the period start
-      for (std::size_t q = 0; q < nq; ++q) {
-        const float* r = &per_phase_[(i * nq + q) * kPerPhase];
-        const Lone& l = lone[q];
+      for (std::size_t f = 0; f < ns; ++f) {
+        const std::size_t q = f / sub, k = f % sub;
+        const float* r = effects + f * kPerPhase;
+        const Lone& l = lone[f];
         const double sx = l.s0x + r[0] - dvx, sy = r[1] - dvy, sz = l.s0z + r[2] - dvz;
         const double c = drag.coefficient(radius, std::sqrt(sx * sx + sy * sy + sz * sz));
         const double b = c * inv_mass, ratio = 1.0 - l.c0 / c;  // beta [1/s]; Oseen part of the response
         // dv relaxes at rate beta toward w + (1 - C0/C) g0 + F/C (docs/averaged.md 3).
         const double vix = r[0] + ratio * l.g0x + r[3] / c, viy = r[1] + r[4] / c, viz = r[2] + ratio * l.g0z + r[5] / c;
-        const double one_minus_e = -std::expm1(-b * h), lag = one_minus_e / b;
+        const double one_minus_e = -std::expm1(-b * hs), lag = one_minus_e / b;
         const double vi[3] = {vix, viy, viz}, dv[3] = {dvx, dvy, dvz};
-        if (!commit && (m == mid_lo || m == mid_hi)) {
-          // The path at the phase point, the sub-step's midpoint, exactly as below over h / 2.
+        if (member >= 0 && !commit && (m == mid_lo || m == mid_hi)) {
           const double o[3] = {ox, oy, oz};
-          add_midpoint(&predicted_[(i * nq + q) * 6], mid_weight, o, dv, vi, b, h);
-        } else if (keep && m == periods - 1) {
-          // The history predictor's path: the same, from the start of the step's last period.
-          const double o[3] = {ox - px0, oy - py0, oz - pz0};
-          float* e = &predicted_[(i * nq + q) * 6];
-          std::fill(e, e + 6, 0.0f);
-          add_midpoint(e, 1.0, o, dv, vi, b, h);
+          add_midpoint(&fine_predicted_[(static_cast<std::size_t>(member) * nf + f) * 6], mid_weight, o, dv, vi, b, hs);
         }
-        ox += vix * h + (dvx - vix) * lag; oy += viy * h + (dvy - viy) * lag; oz += viz * h + (dvz - viz) * lag;
+        if (k == sub / 2) {
+          // The path at the phase point (the interval's midpoint): the middle of this sub-step for
+          // an odd count, its start for an even one.
+          const double o[3] = {ox, oy, oz}, o_last[3] = {ox - px0, oy - py0, oz - pz0};
+          if (!commit && (m == mid_lo || m == mid_hi)) {
+            record_path(&predicted_[(i * nq + q) * 6], mid_weight, o, dv, vi, b, hs, sub % 2 == 1);
+          } else if (keep && m == periods - 1) {  // the history predictor's path, from the last period's start
+            float* e = &predicted_[(i * nq + q) * 6];
+            std::fill(e, e + 6, 0.0f);
+            record_path(e, 1.0, o_last, dv, vi, b, hs, sub % 2 == 1);
+          }
+        }
+        ox += vix * hs + (dvx - vix) * lag; oy += viy * hs + (dvy - viy) * lag; oz += viz * hs + (dvz - viz) * lag;
         dvx = vix + (dvx - vix) * (1.0 - one_minus_e);
         dvy = viy + (dvy - viy) * (1.0 - one_minus_e);
         dvz = viz + (dvz - viz) * (1.0 - one_minus_e);
         if (commit && m == periods - 1) {
-          float* c = &path_[(i * nq + q) * 3];
-          c[0] = static_cast<float>(ox - px0); c[1] = static_cast<float>(oy - py0); c[2] = static_cast<float>(oz - pz0);
+          float* e = member >= 0 ? &fine_path_[(static_cast<std::size_t>(member) * nf + f) * 3]
+                                 : &path_[(i * nq + q) * 3];
+          e[0] = static_cast<float>(ox - px0); e[1] = static_cast<float>(oy - py0); e[2] = static_cast<float>(oz - pz0);
         }
       }
       if (commit && m == periods - 1) {
         const double cx = ox - px0, cy = oy - py0, cz = oz - pz0;  // the chord of the period
-        for (std::size_t q = 0; q < nq; ++q) {
-          const double f = (q + 1.0) / static_cast<double>(nq);
-          float* c = &path_[(i * nq + q) * 3];
-          const double ax = c[0] - cx * f, ay = c[1] - cy * f, az = c[2] - cz * f;
-          c[0] = static_cast<float>(ax); c[1] = static_cast<float>(ay); c[2] = static_cast<float>(az);
+        float* path = member >= 0 ? &fine_path_[static_cast<std::size_t>(member) * nf * 3] : &path_[i * nq * 3];
+        for (std::size_t f = 0; f < ns; ++f) {
+          const double w = (f + 1.0) / static_cast<double>(ns);
+          float* e = path + f * 3;
+          const double ax = e[0] - cx * w, ay = e[1] - cy * w, az = e[2] - cz * w;
+          e[0] = static_cast<float>(ax); e[1] = static_cast<float>(ay); e[2] = static_cast<float>(az);
           path_max_[i] = std::max(path_max_[i], std::sqrt(ax * ax + ay * ay + az * az));
         }
       }
@@ -222,12 +267,12 @@ void AveragedIntegrator::integrate(Simulation& sim, int periods, bool commit) {
   if (n >= kParallelThreshold) {
 #pragma omp parallel
     {
-      std::vector<Lone> lone(nq);
+      std::vector<Lone> lone(nf);
 #pragma omp for schedule(static)
       for (std::size_t i = 0; i < n; ++i) one(i, lone);
     }
   } else {
-    std::vector<Lone> lone(nq);
+    std::vector<Lone> lone(nf);
     for (std::size_t i = 0; i < n; ++i) one(i, lone);
   }
   if (keep) history_.keep(p, predicted_, nq * 6);
@@ -277,6 +322,8 @@ std::int64_t AveragedIntegrator::advance(Simulation& sim, std::int64_t max_ticks
   });
   sim.update_neighbours();  // may reorder the particles
   look_up_states(sim.particles(), sim.dt());
+  select_close_pairs(sim);
+  fine_predicted_valid_ = false;
   sim.capture_step_start();
   evaluate_phases(sim, periods, predict_from_history(sim.particles(), periods, sim.dt()));
   for (int k = 0; k < params_.corrections; ++k) {
@@ -287,102 +334,6 @@ std::int64_t AveragedIntegrator::advance(Simulation& sim, std::int64_t max_ticks
   periods_ = periods;
   ++steps_;
   return periods;
-}
-
-// The deviation path of particle i off its chord at the fraction f of a period (linear between
-// the sub-step ends; zero at the period's ends).
-Vec3 AveragedIntegrator::path_offset(std::size_t i, double f) const {
-  const std::size_t nq = static_cast<std::size_t>(params_.phase_points);
-  const double u = std::clamp(f, 0.0, 1.0) * static_cast<double>(nq);
-  const auto q = std::min(static_cast<std::size_t>(u), nq - 1);
-  const double w = u - static_cast<double>(q);
-  const float* b = &path_[(i * nq + q) * 3];
-  const Vec3 end{b[0], b[1], b[2]};
-  const Vec3 begin = q == 0 ? Vec3{} : Vec3{b[-3], b[-2], b[-1]};
-  return begin + w * (end - begin);
-}
-
-std::vector<ContactPair> AveragedIntegrator::contacts(const Simulation& sim, double* first_contact_s) {
-  PhaseTimer timer(const_cast<Simulation&>(sim).mutable_phase_times(), PhaseTimes::contacts);
-  const Particles& p = sim.particles();
-  const StepStart& st = sim.step_start();
-  const Box& box = sim.box();
-  const std::size_t n = p.size();
-  const double period = sim.dt(), t_start = sim.time() - periods_ * period;
-  const int samples = params_.contact_samples;
-  double allowed = static_cast<double>(params_.max_periods);  // periods for the next step
-  double first = std::numeric_limits<double>::max();
-  std::vector<ContactPair> touching;
-  // cos and sin of omega tau at the samples of a period, shared by every pair (one frequency).
-  const double omega = n > 0 ? state_of_[0]->omega : 0.0;
-  std::vector<double> cos_at(samples + 1), sin_at(samples + 1);
-  for (int k = 1; k <= samples; ++k) {
-    const double x = omega * (period * k / samples);
-    cos_at[k] = std::cos(x);
-    sin_at[k] = std::sin(x);
-  }
-  auto test = [&](std::uint32_t i, std::uint32_t j) {
-    const Vec3 d0 = box.minimum_image(Vec3{st.x[i] - st.x[j], st.y[i] - st.y[j], st.z[i] - st.z[j]});
-    const Vec3 move = Vec3{p.x[i] - st.x[i], p.y[i] - st.y[i], p.z[i] - st.z[i]} -
-                      Vec3{p.x[j] - st.x[j], p.y[j] - st.y[j], p.z[j] - st.z[j]};
-    const Vec3 d1 = d0 + move;
-    const PeriodicState &si = *state_of_[i], &sj = *state_of_[j];
-    const double contact = p.radius[i] + p.radius[j];
-    const double swing = relative_swing(si, sj) + path_max_[i] + path_max_[j];
-    // Next step: the relative drift may close at most gap_fraction of the surface gap.
-    const double drift = norm(move) / periods_;  // per period [m]
-    const double gap = norm(d1) - contact - swing;
-    if (drift > 0.0) allowed = std::min(allowed, params_.gap_fraction * std::max(gap, 0.0) / drift);
-    if (!swept_contact(d0, d1, contact + swing)) return;
-    // Fine search along the step: mean drift (straight) plus the relative oscillation.
-    Vec3 prev = d0;
-    for (int m = 0; m < periods_; ++m)
-      for (int k = 1; k <= samples; ++k) {
-        const double tau = period * k / samples;
-        double xi, zi, xj, zj;
-        si.displacement_at(cos_at[k], sin_at[k], xi, zi);
-        sj.displacement_at(cos_at[k], sin_at[k], xj, zj);
-        const double f = (m + static_cast<double>(k) / samples) / periods_;
-        const Vec3 cur = d0 + f * move + Vec3{xi - xj, 0.0, zi - zj} + path_offset(i, tau / period) -
-                         path_offset(j, tau / period);
-        if (swept_contact(prev, cur, contact)) {
-          touching.push_back({std::min(i, j), std::max(i, j)});
-          first = std::min(first, t_start + m * period + tau);
-          return;
-        }
-        prev = cur;
-      }
-  };
-  if (const auto* candidates = sim.contact_candidates()) {
-    for (const ContactPair& c : *candidates) test(c.i, c.j);
-  } else {
-    for (std::uint32_t i = 0; i < n; ++i)
-      for (std::uint32_t j = i + 1; j < n; ++j) test(i, j);
-  }
-  if (WorkShare* share = sim.work_share()) {  // each rank searched the candidates of its rows (MPI)
-    allowed = share->min(allowed);
-    first = share->min(first);
-  }
-  next_periods_ = std::clamp<std::int64_t>(static_cast<std::int64_t>(std::floor(allowed)), 1, params_.max_periods);
-  if (params_.max_step_drift_m > 0.0 && n > 0) {
-    // Each particle's drift relative to the mean stays within the Verlet list's step allowance.
-    double mx = 0.0, my = 0.0, mz = 0.0;
-    for (std::size_t i = 0; i < n; ++i) { mx += p.x[i] - st.x[i]; my += p.y[i] - st.y[i]; mz += p.z[i] - st.z[i]; }
-    mx /= n; my /= n; mz /= n;
-    double worst = 0.0;
-    for (std::size_t i = 0; i < n; ++i)
-      worst = std::max(worst, std::hypot(p.x[i] - st.x[i] - mx, p.y[i] - st.y[i] - my, p.z[i] - st.z[i] - mz));
-    const double per_period = worst / periods_;
-    if (per_period > 0.0)
-      next_periods_ = std::clamp<std::int64_t>(
-          std::min<std::int64_t>(next_periods_, static_cast<std::int64_t>(params_.max_step_drift_m / per_period)), 1,
-          params_.max_periods);
-  }
-  std::sort(touching.begin(), touching.end(),
-            [](const ContactPair& a, const ContactPair& b) { return a.i != b.i ? a.i < b.i : a.j < b.j; });
-  touching.erase(std::unique(touching.begin(), touching.end()), touching.end());
-  *first_contact_s = first == std::numeric_limits<double>::max() ? sim.time() : first;
-  return touching;
 }
 
 void AveragedIntegrator::save(std::ostream& out, const Simulation& sim) const {

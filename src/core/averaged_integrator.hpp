@@ -18,6 +18,7 @@
 #include <unordered_map>
 #include <vector>
 
+#include "core/close_pairs.hpp"
 #include "core/integrator.hpp"
 #include "core/path_history.hpp"
 #include "core/physics_set.hpp"
@@ -41,6 +42,8 @@ struct AveragedParams {
   // Width in ln R of the size classes that share one lone periodic state (0: one per radius):
   // a particle oscillates and settles as the class centre, within half the width of its radius.
   double state_class_width = 0.0;
+  // Pairs whose relative oscillation passes them close by, evaluated at K Q points (close_pairs.hpp).
+  ClosePairParams close_pairs;
 };
 
 class AveragedIntegrator final : public Integrator {
@@ -56,6 +59,7 @@ class AveragedIntegrator final : public Integrator {
   std::int64_t steps() const { return steps_; }
   std::int64_t next_periods() const { return next_periods_; }
   PeriodicStates& states() { return states_; }
+  const ClosePairs& close_pairs() const { return close_; }  // those of the last step
 
  private:
   void look_up_states(const Particles& p, double period_s);
@@ -63,6 +67,11 @@ class AveragedIntegrator final : public Integrator {
   // the period start: 4 Q + 2 values, computed once per state (the Fourier series evaluated per
   // particle and phase point took about 45 % of an averaged step).
   const double* phase_table(const PeriodicState& s, double period_s);
+  // The same at the K Q sub-points (velocity and displacement, 4 K Q values) for close pairs.
+  const double* fine_table(const PeriodicState& s, double period_s);
+  void select_close_pairs(Simulation& sim);
+  // The close pairs at phase point q and at its K sub-points; fills fine_ from the full sums at q.
+  void evaluate_close(Simulation& sim, std::size_t q, int periods, bool on_predicted_path, const EffectSums& at_q);
   void evaluate_phases(Simulation& sim, int periods, bool on_predicted_path);
   void integrate(Simulation& sim, int periods, bool commit);
   // Fills predicted_ for this step from the kept history (particles matched by id and radius;
@@ -96,6 +105,19 @@ class AveragedIntegrator final : public Integrator {
   std::vector<float> path_;              // single precision, as per_phase_
   std::vector<double> path_max_;         // largest |offset| per particle [m]
   Vec3 path_offset(std::size_t i, double period_fraction) const;
+  // Close pairs (docs/averaged.md 2): the pairs, each member's first-harmonic amplitudes (4 per
+  // particle [m]), its deviation held at the phase point (6), and per (member, sub-point) the
+  // effects (kPerPhase values) with the close pairs evaluated at the sub-point.
+  ClosePairs close_;
+  std::vector<double> amplitude_, held_;
+  std::vector<const double*> fine_table_of_;
+  std::unordered_map<const PeriodicState*, std::vector<double>> fine_tables_;
+  std::vector<float> fine_;
+  // Per (member, sub-point): the last pass's path (as predicted_, 6 values; valid after a pass of
+  // this step) and this step's deviation path off the chord of its last period (as path_, 3).
+  std::vector<float> fine_predicted_, fine_path_;
+  bool fine_predicted_valid_ = false;
+  int fine_points() const { return close_.any() ? params_.close_pairs.points : 1; }
   Particles phase_;                      // the particles at one phase point
   std::vector<double> slip_x_, slip_y_, slip_z_;
 };

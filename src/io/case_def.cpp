@@ -74,6 +74,14 @@ const std::vector<KeySpec>& case_schema() {
       {"integrator.gap_fraction", FIELD(integrator.gap_fraction), "-",
        "Averaged scheme: a step's relative drift of a pair at most this fraction of its surface gap.",
        {0.0, 1.0, true, false}},
+      {"integrator.close_pair_points", FIELD(integrator.close_pair_points), "-",
+       "Averaged scheme: pairs that oscillate past each other close by are evaluated at this many sub-points of "
+       "each phase interval, their particles integrated over them (1: off; docs/averaged.md 2).",
+       closed(1, 64)},
+      {"integrator.close_pair_sweep", FIELD(integrator.close_pair_sweep), "-",
+       "Averaged scheme: a pair is close when its relative oscillation sweeps more than this fraction of its "
+       "closest distance within one phase interval.",
+       {0.0, 100.0, true, false}},
       {"integrator.state_class_width", FIELD(integrator.state_class_width), "-",
        "Averaged scheme: width in ln(radius) of the size classes whose particles share one lone periodic state "
        "(0: one state per radius; default 0 for pair cases, 1e-4 for volumes).",

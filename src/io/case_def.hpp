@@ -69,6 +69,8 @@ struct IntegratorDef {
   std::string predictor = "straight";   // averaged: "straight" | "history" (docs/averaged.md 2)
   std::int64_t max_periods = 64;        // averaged: periods per step at most
   double gap_fraction = 0.05;           // averaged: relative drift per step / smallest surface gap
+  std::int64_t close_pair_points = 3;   // averaged: sub-points K per phase interval for close pairs (1: off)
+  double close_pair_sweep = 0.2;        // averaged: close when the sweep per interval > this x closest distance
   // averaged: width in ln R of the size classes sharing a periodic state; default 0 (exact) for
   // pair cases, 1e-4 for volumes (state_class_width())
   std::optional<double> state_class_width;

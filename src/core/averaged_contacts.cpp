@@ -1,0 +1,109 @@
+// The contact search of the period-averaged integrator (docs/averaged.md 4) and the step limit it
+// sets (docs/averaged.md 3).
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "core/averaged_integrator.hpp"
+#include "core/simulation.hpp"
+
+namespace sonodem {
+
+// The deviation path of particle i off its chord at the fraction f of a period (linear between
+// the sub-step ends; zero at the period's ends).
+Vec3 AveragedIntegrator::path_offset(std::size_t i, double f) const {
+  const std::int64_t member = close_.slot(i);  // a member's path is kept at the sub-step ends
+  const std::size_t nq = static_cast<std::size_t>(params_.phase_points) * (member >= 0 ? fine_points() : 1);
+  const double u = std::clamp(f, 0.0, 1.0) * static_cast<double>(nq);
+  const auto q = std::min(static_cast<std::size_t>(u), nq - 1);
+  const double w = u - static_cast<double>(q);
+  const float* b = member >= 0 ? &fine_path_[(static_cast<std::size_t>(member) * nq + q) * 3] : &path_[(i * nq + q) * 3];
+  const Vec3 end{b[0], b[1], b[2]};
+  const Vec3 begin = q == 0 ? Vec3{} : Vec3{b[-3], b[-2], b[-1]};
+  return begin + w * (end - begin);
+}
+
+std::vector<ContactPair> AveragedIntegrator::contacts(const Simulation& sim, double* first_contact_s) {
+  PhaseTimer timer(const_cast<Simulation&>(sim).mutable_phase_times(), PhaseTimes::contacts);
+  const Particles& p = sim.particles();
+  const StepStart& st = sim.step_start();
+  const Box& box = sim.box();
+  const std::size_t n = p.size();
+  const double period = sim.dt(), t_start = sim.time() - periods_ * period;
+  const int samples = params_.contact_samples;
+  double allowed = static_cast<double>(params_.max_periods);  // periods for the next step
+  double first = std::numeric_limits<double>::max();
+  std::vector<ContactPair> touching;
+  // cos and sin of omega tau at the samples of a period, shared by every pair (one frequency).
+  const double omega = n > 0 ? state_of_[0]->omega : 0.0;
+  std::vector<double> cos_at(samples + 1), sin_at(samples + 1);
+  for (int k = 1; k <= samples; ++k) {
+    const double x = omega * (period * k / samples);
+    cos_at[k] = std::cos(x);
+    sin_at[k] = std::sin(x);
+  }
+  auto test = [&](std::uint32_t i, std::uint32_t j) {
+    const Vec3 d0 = box.minimum_image(Vec3{st.x[i] - st.x[j], st.y[i] - st.y[j], st.z[i] - st.z[j]});
+    const Vec3 move = Vec3{p.x[i] - st.x[i], p.y[i] - st.y[i], p.z[i] - st.z[i]} -
+                      Vec3{p.x[j] - st.x[j], p.y[j] - st.y[j], p.z[j] - st.z[j]};
+    const Vec3 d1 = d0 + move;
+    const PeriodicState &si = *state_of_[i], &sj = *state_of_[j];
+    const double contact = p.radius[i] + p.radius[j];
+    const double swing = relative_swing(si, sj) + path_max_[i] + path_max_[j];
+    // Next step: the relative drift may close at most gap_fraction of the surface gap.
+    const double drift = norm(move) / periods_;  // per period [m]
+    const double gap = norm(d1) - contact - swing;
+    if (drift > 0.0) allowed = std::min(allowed, params_.gap_fraction * std::max(gap, 0.0) / drift);
+    if (!swept_contact(d0, d1, contact + swing)) return;
+    // Fine search along the step: mean drift (straight) plus the relative oscillation.
+    Vec3 prev = d0;
+    for (int m = 0; m < periods_; ++m)
+      for (int k = 1; k <= samples; ++k) {
+        const double tau = period * k / samples;
+        double xi, zi, xj, zj;
+        si.displacement_at(cos_at[k], sin_at[k], xi, zi);
+        sj.displacement_at(cos_at[k], sin_at[k], xj, zj);
+        const double f = (m + static_cast<double>(k) / samples) / periods_;
+        const Vec3 cur = d0 + f * move + Vec3{xi - xj, 0.0, zi - zj} + path_offset(i, tau / period) -
+                         path_offset(j, tau / period);
+        if (swept_contact(prev, cur, contact)) {
+          touching.push_back({std::min(i, j), std::max(i, j)});
+          first = std::min(first, t_start + m * period + tau);
+          return;
+        }
+        prev = cur;
+      }
+  };
+  if (const auto* candidates = sim.contact_candidates()) {
+    for (const ContactPair& c : *candidates) test(c.i, c.j);
+  } else {
+    for (std::uint32_t i = 0; i < n; ++i)
+      for (std::uint32_t j = i + 1; j < n; ++j) test(i, j);
+  }
+  if (WorkShare* share = sim.work_share()) {  // each rank searched the candidates of its rows (MPI)
+    allowed = share->min(allowed);
+    first = share->min(first);
+  }
+  next_periods_ = std::clamp<std::int64_t>(static_cast<std::int64_t>(std::floor(allowed)), 1, params_.max_periods);
+  if (params_.max_step_drift_m > 0.0 && n > 0) {
+    // Each particle's drift relative to the mean stays within the Verlet list's step allowance.
+    double mx = 0.0, my = 0.0, mz = 0.0;
+    for (std::size_t i = 0; i < n; ++i) { mx += p.x[i] - st.x[i]; my += p.y[i] - st.y[i]; mz += p.z[i] - st.z[i]; }
+    mx /= n; my /= n; mz /= n;
+    double worst = 0.0;
+    for (std::size_t i = 0; i < n; ++i)
+      worst = std::max(worst, std::hypot(p.x[i] - st.x[i] - mx, p.y[i] - st.y[i] - my, p.z[i] - st.z[i] - mz));
+    const double per_period = worst / periods_;
+    if (per_period > 0.0)
+      next_periods_ = std::clamp<std::int64_t>(
+          std::min<std::int64_t>(next_periods_, static_cast<std::int64_t>(params_.max_step_drift_m / per_period)), 1,
+          params_.max_periods);
+  }
+  std::sort(touching.begin(), touching.end(),
+            [](const ContactPair& a, const ContactPair& b) { return a.i != b.i ? a.i < b.i : a.j < b.j; });
+  touching.erase(std::unique(touching.begin(), touching.end()), touching.end());
+  *first_contact_s = first == std::numeric_limits<double>::max() ? sim.time() : first;
+  return touching;
+}
+
+}  // namespace sonodem
