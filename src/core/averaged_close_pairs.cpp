@@ -35,8 +35,8 @@ void AveragedIntegrator::select_close_pairs(Simulation& sim) {
 
 // Close pairs (docs/averaged.md 2): at phase point q they are evaluated again alone, and at the K
 // sub-points of its interval with their members at the lone positions and slips of the sub-point
-// (the slow deviation held at its value at q); each member's effects at a sub-point are its full
-// sums at q with the close pairs' part replaced by their value at the sub-point.
+// and on the deviation path of the last pass there; each member's effects at a sub-point are its
+// full sums at q with the close pairs' part replaced by their value at the sub-point.
 void AveragedIntegrator::evaluate_close(Simulation& sim, std::size_t q, int periods, bool on_predicted_path,
                                         const EffectSums& at_q) {
   const Particles& p = sim.particles();
