@@ -41,18 +41,11 @@ void AveragedIntegrator::evaluate_close(Simulation& sim, std::size_t q, int peri
                                         const EffectSums& at_q) {
   const Particles& p = sim.particles();
   const PhysicsSet& ps = sim.physics();
-  const std::size_t n = p.size(), nq = static_cast<std::size_t>(params_.phase_points);
+  const std::size_t nq = static_cast<std::size_t>(params_.phase_points);
   const std::size_t k_points = static_cast<std::size_t>(fine_points()), nf = nq * k_points;
   const double period = sim.dt(), t0 = sim.time(), qf = ps.entrainment.frame_factor();
   const std::vector<std::uint32_t>& members = close_.members();
-  auto evaluate = [&](double t_field, double u, EffectSums& out) {
-    out.reset(n);
-    const EffectContext ctx{phase_, close_.list(), sim.box(), ps.gas, ps.drag, ps.field, t_field, u,
-                            slip_x_, slip_y_, slip_z_};
-    for (const auto& effect : ps.effects) effect->accumulate(ctx, out);
-    if (WorkShare* share = sim.work_share()) share->share_sums(out);
-    sim.mutable_counters().pair_evaluations += out.pair_evaluations;
-  };
+  auto evaluate = [&](double t_field, double u, EffectSums& out) { evaluate_effects(sim, close_.list(), t_field, u, out); };
   // The members at sub-point f (drift time drift_t [s], gas velocity u [m/s]).
   auto place_members = [&](std::size_t f, double drift_t, double u) {
     for (std::size_t m = 0; m < members.size(); ++m) {

@@ -89,6 +89,18 @@ void AveragedIntegrator::look_up_states(const Particles& p, double period) {
   }
 }
 
+// Every effect on the pairs of `list`, the particles at phase_ with the slips at the field time
+// t_field [s] (u [m/s]); completed with the other ranks' rows (MPI) and counted.
+void AveragedIntegrator::evaluate_effects(Simulation& sim, const NeighbourList& list, double t_field, double u,
+                                          EffectSums& out) {
+  const PhysicsSet& ps = sim.physics();
+  out.reset(phase_.size());
+  const EffectContext ctx{phase_, list, sim.box(), ps.gas, ps.drag, ps.field, t_field, u, slip_x_, slip_y_, slip_z_};
+  for (const auto& effect : ps.effects) effect->accumulate(ctx, out);
+  if (WorkShare* share = sim.work_share()) share->share_sums(out);
+  sim.mutable_counters().pair_evaluations += out.pair_evaluations;
+}
+
 // Every effect at Q phase points of the middle period of the step, at the oscillating positions
 // and slips (docs/averaged.md 2): on the straight drift with the deviation of the step start
 // (predictor) or on the path the last pass integrated (corrector).
@@ -132,12 +144,7 @@ void AveragedIntegrator::evaluate_phases(Simulation& sim, int periods, bool on_p
         hd[0] = ox; hd[1] = oy; hd[2] = oz; hd[3] = dvx; hd[4] = dvy; hd[5] = dvz;
       }
     }
-    sums.reset(n);
-    const EffectContext ctx{phase_, sim.neighbour_list(), sim.box(), ps.gas, ps.drag, ps.field, t0 + tq, u,
-                            slip_x_, slip_y_, slip_z_};
-    for (const auto& effect : ps.effects) effect->accumulate(ctx, sums);
-    if (WorkShare* share = sim.work_share()) share->share_sums(sums);  // the other ranks' rows (MPI)
-    sim.mutable_counters().pair_evaluations += sums.pair_evaluations;
+    evaluate_effects(sim, sim.neighbour_list(), t0 + tq, u, sums);
     if (close_.any()) evaluate_close(sim, q, periods, on_predicted_path, sums);
     for (std::size_t i = 0; i < n; ++i) {
       float* r = &per_phase_[(i * nq + q) * kPerPhase];

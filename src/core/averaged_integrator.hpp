@@ -72,6 +72,7 @@ class AveragedIntegrator final : public Integrator {
   void select_close_pairs(Simulation& sim);
   // The close pairs at phase point q and at its K sub-points; fills fine_ from the full sums at q.
   void evaluate_close(Simulation& sim, std::size_t q, int periods, bool on_predicted_path, const EffectSums& at_q);
+  void evaluate_effects(Simulation& sim, const NeighbourList& list, double t_field_s, double u_m_s, EffectSums& out);
   void evaluate_phases(Simulation& sim, int periods, bool on_predicted_path);
   void integrate(Simulation& sim, int periods, bool commit);
   // Fills predicted_ for this step from the kept history (particles matched by id and radius;
