@@ -8,11 +8,24 @@ namespace sonodem {
 
 using averaged::kPerPhase;
 using averaged::phase_time;
-using averaged::tabulate;
 
 const double* AveragedIntegrator::fine_table(const PeriodicState& s, double period) {
   auto [it, fresh] = fine_tables_.try_emplace(&s);
-  if (fresh) tabulate(s, period, static_cast<std::size_t>(params_.phase_points * params_.close_pairs.points), it->second);
+  if (fresh) {
+    const std::size_t nq = static_cast<std::size_t>(params_.phase_points), k_points = static_cast<std::size_t>(fine_points());
+    std::vector<double>& t = it->second;
+    t.resize(4 * nq * stored_sub_points());
+    for (std::size_t q = 0; q < nq; ++q) {
+      for (std::size_t k = 0; k < k_points; ++k) {
+        const std::int64_t slot = fine_slot(q, k);
+        if (slot < 0) continue;
+        const double tf = phase_time(q * k_points + k, nq * k_points, period);
+        double* e = &t[4 * static_cast<std::size_t>(slot)];
+        s.velocity(tf, e[0], e[1]);
+        s.displacement(tf, e[2], e[3]);
+      }
+    }
+  }
   return it->second.data();
 }
 
@@ -43,20 +56,22 @@ void AveragedIntegrator::evaluate_close(Simulation& sim, std::size_t q, int peri
   const PhysicsSet& ps = sim.physics();
   const std::size_t nq = static_cast<std::size_t>(params_.phase_points);
   const std::size_t k_points = static_cast<std::size_t>(fine_points()), nf = nq * k_points;
+  const std::size_t ns = nq * stored_sub_points();  // stored sub-points per member
   const double period = sim.dt(), t0 = sim.time(), qf = ps.entrainment.frame_factor();
   const std::vector<std::uint32_t>& members = close_.members();
   auto evaluate = [&](double t_field, double u, EffectSums& out) { evaluate_effects(sim, close_.list(), t_field, u, out); };
-  // The members at sub-point f (drift time drift_t [s], gas velocity u [m/s]).
-  auto place_members = [&](std::size_t f, double drift_t, double u) {
+  // The members at sub-point k of interval q (drift time drift_t [s], gas velocity u [m/s]).
+  auto place_members = [&](std::size_t q, std::size_t k, double drift_t, double u) {
+    const std::size_t slot = static_cast<std::size_t>(fine_slot(q, k));
     for (std::size_t m = 0; m < members.size(); ++m) {
       const std::uint32_t i = members[m];
       const PeriodicState& s = *state_of_[i];
-      const double* tab = fine_table_of_[i] + 4 * f;
+      const double* tab = fine_table_of_[i] + 4 * slot;
       // The deviation: the last pass's path at the sub-point, else the straight drift there, else
       // (the history's first pass, kept at the Q points only) its value at the phase point.
       double hd[6];
-      if (fine_predicted_valid_) {
-        const float* e = &fine_predicted_[(m * nf + f) * 6];
+      if (fine_predicted_valid_) {  // the path the last pass left in this slot of fine_
+        const float* e = &fine_[(m * ns + slot) * 6];
         std::copy(e, e + 6, hd);
       } else if (!on_predicted_path) {
         const double dv[3] = {dvx_[i], dvy_[i], dvz_[i]};
@@ -73,30 +88,34 @@ void AveragedIntegrator::evaluate_close(Simulation& sim, std::size_t q, int peri
       slip_z_[i] = -phase_.vz[i];
     }
   };
-  // The close pairs alone at the phase point, on the positions of at_q; for an odd K the middle
-  // sub-point is the phase point itself, and its effects are at_q.
-  EffectSums close_q, close_f;
+  // The close pairs alone at the phase point, on the positions of at_q: each member's sums less
+  // their part, to which each sub-point adds its own. (For an odd K the middle sub-point is the
+  // phase point itself, whose effects are at_q, kept in per_phase_.)
+  EffectSums close;
   const double tq = phase_time(q, nq, period);
-  evaluate(t0 + tq, ps.field.velocity(t0 + tq), close_q);
-  const std::size_t shared = k_points % 2 == 1 ? k_points / 2 : k_points;
+  evaluate(t0 + tq, ps.field.velocity(t0 + tq), close);
+  close_base_.resize(6 * members.size());
+  for (std::size_t m = 0; m < members.size(); ++m) {
+    const std::uint32_t i = members[m];
+    double* b = &close_base_[6 * m];
+    b[0] = at_q.wx[i] - close.wx[i]; b[1] = at_q.wy[i] - close.wy[i]; b[2] = at_q.wz[i] - close.wz[i];
+    b[3] = at_q.fx[i] - close.fx[i]; b[4] = at_q.fy[i] - close.fy[i]; b[5] = at_q.fz[i] - close.fz[i];
+  }
   for (std::size_t k = 0; k < k_points; ++k) {
+    const std::int64_t slot = fine_slot(q, k);
+    if (slot < 0) continue;
     const std::size_t f = q * k_points + k;
-    if (k != shared) {
-      const double tf = phase_time(f, nf, period), u = ps.field.velocity(t0 + tf);
-      place_members(f, tf + 0.5 * (periods - 1) * period, u);
-      evaluate(t0 + tf, u, close_f);
-    }
-    const EffectSums& at_f = k == shared ? close_q : close_f;
+    const double tf = phase_time(f, nf, period), u = ps.field.velocity(t0 + tf);
+    place_members(q, k, tf + 0.5 * (periods - 1) * period, u);
+    evaluate(t0 + tf, u, close);
     for (std::size_t m = 0; m < members.size(); ++m) {
       const std::uint32_t i = members[m];
-      const double body = p.mass(i) * states_.body_acceleration(p.density[i]);
-      float* r = &fine_[(m * nf + f) * kPerPhase];
-      r[0] = static_cast<float>(at_q.wx[i] - close_q.wx[i] + at_f.wx[i]);
-      r[1] = static_cast<float>(at_q.wy[i] - close_q.wy[i] + at_f.wy[i]);
-      r[2] = static_cast<float>(at_q.wz[i] - close_q.wz[i] + at_f.wz[i]);
-      r[3] = static_cast<float>(at_q.fx[i] - close_q.fx[i] + at_f.fx[i]);
-      r[4] = static_cast<float>(at_q.fy[i] - close_q.fy[i] + at_f.fy[i]);
-      r[5] = static_cast<float>(at_q.fz[i] - close_q.fz[i] + at_f.fz[i] - body);
+      const double* b = &close_base_[6 * m];
+      const double body = p.mass(i) * states_.body_acceleration(p.density[i]);  // in the lone state
+      float* r = &fine_[(m * ns + static_cast<std::size_t>(slot)) * kPerPhase];
+      r[0] = static_cast<float>(b[0] + close.wx[i]); r[1] = static_cast<float>(b[1] + close.wy[i]);
+      r[2] = static_cast<float>(b[2] + close.wz[i]); r[3] = static_cast<float>(b[3] + close.fx[i]);
+      r[4] = static_cast<float>(b[4] + close.fy[i]); r[5] = static_cast<float>(b[5] + close.fz[i] - body);
     }
   }
 }

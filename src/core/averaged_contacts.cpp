@@ -17,7 +17,7 @@ Vec3 AveragedIntegrator::path_offset(std::size_t i, double f) const {
   const double u = std::clamp(f, 0.0, 1.0) * static_cast<double>(nq);
   const auto q = std::min(static_cast<std::size_t>(u), nq - 1);
   const double w = u - static_cast<double>(q);
-  const float* b = member >= 0 ? &fine_path_[(static_cast<std::size_t>(member) * nq + q) * 3] : &path_[(i * nq + q) * 3];
+  const float* b = member >= 0 ? &fine_[static_cast<std::size_t>(member) * fine_stride() + q * 3] : &path_[(i * nq + q) * 3];
   const Vec3 end{b[0], b[1], b[2]};
   const Vec3 begin = q == 0 ? Vec3{} : Vec3{b[-3], b[-2], b[-1]};
   return begin + w * (end - begin);

@@ -115,7 +115,7 @@ void AveragedIntegrator::evaluate_phases(Simulation& sim, int periods, bool on_p
   slip_x_.resize(n); slip_y_.resize(n); slip_z_.resize(n);
   per_phase_.resize(n * nq * kPerPhase);
   held_.resize(close_.members().size() * 6);
-  fine_.resize(close_.members().size() * nq * static_cast<std::size_t>(fine_points()) * kPerPhase);
+  fine_.resize(close_.members().size() * nq * stored_sub_points() * kPerPhase);
   EffectSums sums;
   for (std::size_t q = 0; q < nq; ++q) {
     const double tq = phase_time(q, nq, period);
@@ -127,8 +127,8 @@ void AveragedIntegrator::evaluate_phases(Simulation& sim, int periods, bool on_p
       const double vx = tab[0], vz = tab[1], xx = tab[2], xz = tab[3];
       double ox = dvx_[i] * drift_t, oy = dvy_[i] * drift_t, oz = dvz_[i] * drift_t;  // deviation's displacement
       double dvx = dvx_[i], dvy = dvy_[i], dvz = dvz_[i];
-      if (on_predicted_path) {
-        const float* e = &predicted_[(i * nq + q) * 6];
+      if (on_predicted_path) {  // the path the last pass left in this slot
+        const float* e = &per_phase_[(i * nq + q) * 6];
         ox = e[0]; oy = e[1]; oz = e[2];
         dvx = e[3]; dvy = e[4]; dvz = e[5];
       }
@@ -173,15 +173,12 @@ void AveragedIntegrator::integrate(Simulation& sim, int periods, bool commit) {
     drive_u[q] = target * u;
   }
   const bool keep = commit && keeps_history();
-  const std::size_t n_fine = close_.members().size() * nq * static_cast<std::size_t>(fine_points());
+  const std::size_t members = close_.members().size(), k_points = static_cast<std::size_t>(fine_points());
+  const std::size_t nf = nq * k_points, n_stored = nq * stored_sub_points();
   if (commit) {
     path_.assign(n * nq * 3, 0.0f);
-    fine_path_.assign(n_fine * 3, 0.0f);
     path_max_.assign(n, 0.0);
-    if (keep) predicted_.resize(n * nq * 6);
   } else {
-    predicted_.assign(n * nq * 6, 0.0f);
-    fine_predicted_.assign(n_fine * 6, 0.0f);
     fine_predicted_valid_ = close_.any();
   }
   // The middle period of the step (the mean of the two middle ones for an even count), where the
@@ -190,25 +187,46 @@ void AveragedIntegrator::integrate(Simulation& sim, int periods, bool commit) {
   const double mid_weight = mid_lo == mid_hi ? 1.0 : 0.5;
   // Members of close pairs are integrated over K sub-steps per interval with their sub-point
   // effects (evaluate_close); the path is still recorded at the Q phase points and interval ends.
-  const std::size_t k_points = static_cast<std::size_t>(fine_points()), nf = nq * k_points;
   std::vector<double> fine_slip_u(k_points > 1 ? nf : 0), fine_drive_u(k_points > 1 ? nf : 0);
   for (std::size_t f = 0; k_points > 1 && f < nf; ++f) {
     const double u = ps.field.velocity(sim.time() + phase_time(f, nf, period));
     fine_slip_u[f] = (1.0 - qf) * u;
     fine_drive_u[f] = target * u;
   }
-  auto one = [&](std::size_t i, std::vector<Lone>& lone) {
+  // A particle's path, written to its slots of per_phase_ (and fine_) once it is integrated: they
+  // hold its effects until then.
+  const bool writes_path = !commit || keep;
+  struct Scratch {
+    std::vector<Lone> lone;
+    std::vector<float> path, fine_path;
+  };
+  auto one = [&](std::size_t i, Scratch& scratch) {
+    std::vector<Lone>& lone = scratch.lone;
+    float* const own = scratch.path.data();  // as per_phase_: the path at the Q phase points
+    // As fine_: the path at the stored sub-points; after the last pass the contact path (as path_,
+    // at the K Q sub-step ends: 3 K Q <= 6 (K - 1) Q values for an odd K >= 3).
+    float* const own_fine = scratch.fine_path.data();
+    std::fill(scratch.path.begin(), scratch.path.end(), 0.0f);
+    std::fill(scratch.fine_path.begin(), scratch.fine_path.end(), 0.0f);
     const PeriodicState& s = *state_of_[i];
     const double radius = p.radius[i], inv_mass = 1.0 / p.mass(i);
     const double* tab = table_of_[i];
     const std::int64_t member = close_.slot(i);
     const std::size_t sub = member >= 0 ? k_points : 1, ns = nq * sub;
     const double hs = h / static_cast<double>(sub);
-    const float* effects = member >= 0 ? &fine_[static_cast<std::size_t>(member) * nf * kPerPhase]
-                                       : &per_phase_[i * nq * kPerPhase];
+    // The effects and the lone state at each sub-step (a member's shared sub-points are its phase points).
+    auto stored = [&](std::size_t f) { return fine_slot(f / sub, f % sub); };
+    auto effects_at = [&](std::size_t f) -> const float* {
+      const std::int64_t slot = member >= 0 ? stored(f) : -1;
+      return slot >= 0 ? &fine_[(static_cast<std::size_t>(member) * n_stored + static_cast<std::size_t>(slot)) * kPerPhase]
+                       : &per_phase_[(i * nq + f / sub) * kPerPhase];
+    };
     if (member >= 0) {
-      for (std::size_t f = 0; f < nf; ++f)
-        lone[f] = lone_at(fine_table_of_[i] + 4 * f, radius, fine_slip_u[f], fine_drive_u[f], drag);
+      for (std::size_t f = 0; f < nf; ++f) {
+        const std::int64_t slot = stored(f);
+        const double* v = slot >= 0 ? fine_table_of_[i] + 4 * slot : tab + 4 * (f / sub);
+        lone[f] = lone_at(v, radius, fine_slip_u[f], fine_drive_u[f], drag);
+      }
     } else {
       for (std::size_t q = 0; q < nq; ++q) lone[q] = lone_at(tab + 4 * q, radius, slip_u[q], drive_u[q], drag);
     }
@@ -218,7 +236,7 @@ void AveragedIntegrator::integrate(Simulation& sim, int periods, bool commit) {
       const double px0 = ox, py0 = oy, pz0 = oz;  // displacement at the period start
       for (std::size_t f = 0; f < ns; ++f) {
         const std::size_t q = f / sub, k = f % sub;
-        const float* r = effects + f * kPerPhase;
+        const float* r = effects_at(f);
         const Lone& l = lone[f];
         const double sx = l.s0x + r[0] - dvx, sy = r[1] - dvy, sz = l.s0z + r[2] - dvz;
         const double c = drag.coefficient(radius, std::sqrt(sx * sx + sy * sy + sz * sz));
@@ -227,20 +245,19 @@ void AveragedIntegrator::integrate(Simulation& sim, int periods, bool commit) {
         const double vix = r[0] + ratio * l.g0x + r[3] / c, viy = r[1] + r[4] / c, viz = r[2] + ratio * l.g0z + r[5] / c;
         const double one_minus_e = -std::expm1(-b * hs), lag = one_minus_e / b;
         const double vi[3] = {vix, viy, viz}, dv[3] = {dvx, dvy, dvz};
-        if (member >= 0 && !commit && (m == mid_lo || m == mid_hi)) {
+        if (member >= 0 && !commit && (m == mid_lo || m == mid_hi) && stored(f) >= 0) {
           const double o[3] = {ox, oy, oz};
-          add_midpoint(&fine_predicted_[(static_cast<std::size_t>(member) * nf + f) * 6], mid_weight, o, dv, vi, b, hs);
+          const std::size_t slot = static_cast<std::size_t>(stored(f));
+          add_midpoint(&own_fine[slot * 6], mid_weight, o, dv, vi, b, hs);
         }
         if (k == sub / 2) {
           // The path at the phase point (the interval's midpoint): the middle of this sub-step for
           // an odd count, its start for an even one.
           const double o[3] = {ox, oy, oz}, o_last[3] = {ox - px0, oy - py0, oz - pz0};
           if (!commit && (m == mid_lo || m == mid_hi)) {
-            record_path(&predicted_[(i * nq + q) * 6], mid_weight, o, dv, vi, b, hs, sub % 2 == 1);
+            record_path(&own[q * 6], mid_weight, o, dv, vi, b, hs, sub % 2 == 1);
           } else if (keep && m == periods - 1) {  // the history predictor's path, from the last period's start
-            float* e = &predicted_[(i * nq + q) * 6];
-            std::fill(e, e + 6, 0.0f);
-            record_path(e, 1.0, o_last, dv, vi, b, hs, sub % 2 == 1);
+            record_path(&own[q * 6], 1.0, o_last, dv, vi, b, hs, sub % 2 == 1);
           }
         }
         ox += vix * hs + (dvx - vix) * lag; oy += viy * hs + (dvy - viy) * lag; oz += viz * hs + (dvz - viz) * lag;
@@ -248,14 +265,13 @@ void AveragedIntegrator::integrate(Simulation& sim, int periods, bool commit) {
         dvy = viy + (dvy - viy) * (1.0 - one_minus_e);
         dvz = viz + (dvz - viz) * (1.0 - one_minus_e);
         if (commit && m == periods - 1) {
-          float* e = member >= 0 ? &fine_path_[(static_cast<std::size_t>(member) * nf + f) * 3]
-                                 : &path_[(i * nq + q) * 3];
+          float* e = member >= 0 ? &own_fine[f * 3] : &path_[(i * nq + q) * 3];
           e[0] = static_cast<float>(ox - px0); e[1] = static_cast<float>(oy - py0); e[2] = static_cast<float>(oz - pz0);
         }
       }
       if (commit && m == periods - 1) {
         const double cx = ox - px0, cy = oy - py0, cz = oz - pz0;  // the chord of the period
-        float* path = member >= 0 ? &fine_path_[static_cast<std::size_t>(member) * nf * 3] : &path_[i * nq * 3];
+        float* path = member >= 0 ? own_fine : &path_[i * nq * 3];
         for (std::size_t f = 0; f < ns; ++f) {
           const double w = (f + 1.0) / static_cast<double>(ns);
           float* e = path + f * 3;
@@ -265,36 +281,40 @@ void AveragedIntegrator::integrate(Simulation& sim, int periods, bool commit) {
         }
       }
     }
+    if (writes_path) std::copy(own, own + nq * 6, &per_phase_[i * nq * 6]);
+    if (member >= 0)  // its path at the sub-points, or after the last pass its contact path
+      std::copy(own_fine, own_fine + n_stored * 6, &fine_[static_cast<std::size_t>(member) * n_stored * 6]);
     if (!commit) return;
     const double vx0 = tab[4 * nq], vz0 = tab[4 * nq + 1];
     const double span = periods * period;  // [s]
     p.x[i] += s.mean_x() * span + ox; p.y[i] += oy; p.z[i] += s.mean_z() * span + oz;
     p.vx[i] = vx0 + dvx; p.vy[i] = dvy; p.vz[i] = vz0 + dvz;
   };
+  auto scratch = [&] { return Scratch{std::vector<Lone>(nf), std::vector<float>(nq * 6), std::vector<float>(n_stored * 6)}; };
   if (n >= kParallelThreshold) {
 #pragma omp parallel
     {
-      std::vector<Lone> lone(nf);
+      Scratch own = scratch();
 #pragma omp for schedule(static)
-      for (std::size_t i = 0; i < n; ++i) one(i, lone);
+      for (std::size_t i = 0; i < n; ++i) one(i, own);
     }
   } else {
-    std::vector<Lone> lone(nf);
-    for (std::size_t i = 0; i < n; ++i) one(i, lone);
+    Scratch own = scratch();
+    for (std::size_t i = 0; i < n; ++i) one(i, own);
   }
-  if (keep) history_.keep(p, predicted_, nq * 6);
+  if (keep) history_.keep(p, per_phase_, nq * 6);
 }
 
 bool AveragedIntegrator::predict_from_history(const Particles& p, int periods, double period) {
   const std::size_t n = p.size(), nq = static_cast<std::size_t>(params_.phase_points);
-  if (!keeps_history() || !history_.take(p, nq * 6, predicted_, matched_)) return false;
+  if (!keeps_history() || !history_.take(p, nq * 6, per_phase_, matched_)) return false;
   // The kept path is one period's; the step's middle period starts (periods - 1) / 2 periods on,
   // reached at the start deviation (the straight drift's estimate, as for the predictor).
   const double lead = 0.5 * (periods - 1) * period;  // [s]
   for (std::size_t i = 0; i < n; ++i) {
     const double dv[3] = {dvx_[i], dvy_[i], dvz_[i]};
     for (std::size_t q = 0; q < nq; ++q) {
-      float* e = &predicted_[(i * nq + q) * 6];
+      float* e = &per_phase_[(i * nq + q) * 6];
       if (matched_[i]) {
         for (int k = 0; k < 3; ++k) e[k] += static_cast<float>(dv[k] * lead);
       } else {  // merged since: the straight drift at the start deviation

@@ -67,7 +67,8 @@ class AveragedIntegrator final : public Integrator {
   // the period start: 4 Q + 2 values, computed once per state (the Fourier series evaluated per
   // particle and phase point took about 45 % of an averaged step).
   const double* phase_table(const PeriodicState& s, double period_s);
-  // The same at the K Q sub-points (velocity and displacement, 4 K Q values) for close pairs.
+  // The same at the stored sub-points (fine_slot; velocity and displacement, 4 values each) for
+  // close pairs.
   const double* fine_table(const PeriodicState& s, double period_s);
   void select_close_pairs(Simulation& sim);
   // The close pairs at phase point q and at its K sub-points; fills fine_ from the full sums at q.
@@ -75,7 +76,7 @@ class AveragedIntegrator final : public Integrator {
   void evaluate_effects(Simulation& sim, const NeighbourList& list, double t_field_s, double u_m_s, EffectSums& out);
   void evaluate_phases(Simulation& sim, int periods, bool on_predicted_path);
   void integrate(Simulation& sim, int periods, bool commit);
-  // Fills predicted_ for this step from the kept history (particles matched by id and radius;
+  // Fills per_phase_ with this step's first path from the kept history (particles matched by id and radius;
   // the others, merged or new, on the straight drift). False when there is no history yet.
   bool predict_from_history(const Particles& p, int periods, double period_s);
   bool keeps_history() const { return params_.predictor == Predictor::history; }
@@ -91,14 +92,15 @@ class AveragedIntegrator final : public Integrator {
   std::vector<const double*> table_of_;
   std::unordered_map<const PeriodicState*, std::vector<double>> tables_;
   std::vector<double> dvx_, dvy_, dvz_;  // deviation at the start of the step [m/s]
-  // Single precision (issue 8, memory): 6e-8 relative, far below the error of Q phase points.
-  std::vector<float> per_phase_;         // kPerPhase values per (particle, phase point)
-  // The last pass's path at the middle period's phase points, per (particle, phase point):
-  // displacement since the step start less the lone mean drift [m] (3), deviation dv [m/s] (3).
-  std::vector<float> predicted_;
+  // Per (particle, phase point), 6 values in single precision (6e-8 relative, far below the error
+  // of Q phase points): after an evaluation the effects (kPerPhase values), after an integration
+  // the path the next evaluation is made on, the displacement since the step start less the lone
+  // mean drift [m] (3) and the deviation dv [m/s] (3), at the middle period's phase points. Each
+  // slot is read before it is overwritten, so one array holds both (issue 8, memory).
+  std::vector<float> per_phase_;
   // Predictor::history: the path of the last period of the previous step, per (particle, phase
   // point): displacement since that period's start less the lone mean drift [m] (3), dv [m/s] (3).
-  // It lives in predicted_ during a step, so it costs no memory of its own. Saved in checkpoints.
+  // It lives in per_phase_ during a step, so it costs no memory of its own. Saved in checkpoints.
   PathHistory history_;
   std::vector<char> matched_;
   // This step's deviation path within its last period, per (particle, sub-step end): position
@@ -107,18 +109,33 @@ class AveragedIntegrator final : public Integrator {
   std::vector<double> path_max_;         // largest |offset| per particle [m]
   Vec3 path_offset(std::size_t i, double period_fraction) const;
   // Close pairs (docs/averaged.md 2): the pairs, each member's first-harmonic amplitudes (4 per
-  // particle [m]), its deviation held at the phase point (6), and per (member, sub-point) the
-  // effects (kPerPhase values) with the close pairs evaluated at the sub-point.
+  // particle [m]), its deviation held at the phase point (6), and per (member, stored sub-point)
+  // the effects (kPerPhase values) with the close pairs evaluated at the sub-point.
   ClosePairs close_;
   std::vector<double> amplitude_, held_;
   std::vector<const double*> fine_table_of_;
   std::unordered_map<const PeriodicState*, std::vector<double>> fine_tables_;
   std::vector<float> fine_;
-  // Per (member, sub-point): the last pass's path (as predicted_, 6 values; valid after a pass of
-  // this step) and this step's deviation path off the chord of its last period (as path_, 3).
-  std::vector<float> fine_predicted_, fine_path_;
+  // fine_ holds, as per_phase_, the effects or the last pass's path (fine_predicted_valid_: a pass
+  // of this step wrote it), and after the last pass the member's deviation path off the chord of
+  // its last period at the K Q sub-step ends (as path_, 3 values each), which fits in its
+  // fine_stride() values.
+  std::vector<double> close_base_;  // per member: its sums at the phase point less its close pairs' (6)
   bool fine_predicted_valid_ = false;
   int fine_points() const { return close_.any() ? params_.close_pairs.points : 1; }
+  // For an odd K the middle sub-point of each phase interval is the phase point itself: its
+  // values are those of per_phase_ and the phase table, and are not stored again.
+  std::size_t shared_sub_point() const { return fine_points() % 2 == 1 ? fine_points() / 2 : fine_points(); }
+  std::size_t stored_sub_points() const { return fine_points() - (fine_points() % 2 == 1 ? 1 : 0); }
+  std::size_t fine_stride() const {  // values of fine_ per member
+    return static_cast<std::size_t>(params_.phase_points) * stored_sub_points() * 6;
+  }
+  // Sub-point k of phase interval q in the per-member stores; -1 for the shared middle point.
+  std::int64_t fine_slot(std::size_t q, std::size_t k) const {
+    const std::size_t shared = shared_sub_point();
+    if (k == shared) return -1;
+    return static_cast<std::int64_t>(q * stored_sub_points() + (k < shared ? k : k - 1));
+  }
   Particles phase_;                      // the particles at one phase point
   std::vector<double> slip_x_, slip_y_, slip_z_;
 };

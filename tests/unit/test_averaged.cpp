@@ -237,8 +237,12 @@ TEST(Averaged, ListHoldsEveryPairThatItsOscillationCanBringWithinReach) {
         const PeriodicState& b = avg.states().get(p.radius[j], p.density[j]);
         const double margin = std::min(a.excursion + b.excursion, a.half_gas_excursion + b.half_gas_excursion);
         const double d = norm(sim.box().minimum_image(p.position(i) - p.position(j)));
-        if (!listed[i * n + j] || !listed[j * n + i]) EXPECT_GT(d - margin, rc) << "step " << step << " pair " << i << ", " << j;
-        if (!candidate[i * n + j]) EXPECT_GT(d - margin, p.radius[i] + p.radius[j]) << "step " << step;
+        if (!listed[i * n + j] || !listed[j * n + i]) {
+          EXPECT_GT(d - margin, rc) << "step " << step << " pair " << i << ", " << j;
+        }
+        if (!candidate[i * n + j]) {
+          EXPECT_GT(d - margin, p.radius[i] + p.radius[j]) << "step " << step;
+        }
       }
     if (sim.counters().merges > merges) ++checked_after_merges;
   }
