@@ -74,6 +74,9 @@ TEST(ClosePairs, UnequalFlyAshPairMeetsAtTheResolvedTime) {
   const double q64 = t_agg({"integrator.scheme=averaged", "integrator.phase_points=64", "integrator.close_pair_points=1"});
   EXPECT_NEAR(fine, q64, 1e-3 * q64);
   EXPECT_NEAR(fine, resolved, 0.01 * resolved);
+  // The same for an odd K, whose middle sub-point is the phase point itself (stored once).
+  const double q48 = t_agg({"integrator.scheme=averaged", "integrator.phase_points=48", "integrator.close_pair_points=1"});
+  EXPECT_NEAR(averaged, q48, 1e-3 * q48);
 }
 
 TEST(ClosePairs, DenseVolumeHasCloseUnequalPairs) {
