@@ -173,7 +173,7 @@ void AveragedIntegrator::integrate(Simulation& sim, int periods, bool commit) {
     drive_u[q] = target * u;
   }
   const bool keep = commit && keeps_history();
-  const std::size_t members = close_.members().size(), k_points = static_cast<std::size_t>(fine_points());
+  const std::size_t k_points = static_cast<std::size_t>(fine_points());
   const std::size_t nf = nq * k_points, n_stored = nq * stored_sub_points();
   if (commit) {
     path_.assign(n * nq * 3, 0.0f);
@@ -206,12 +206,12 @@ void AveragedIntegrator::integrate(Simulation& sim, int periods, bool commit) {
     // As fine_: the path at the stored sub-points; after the last pass the contact path (as path_,
     // at the K Q sub-step ends: 3 K Q <= 6 (K - 1) Q values for an odd K >= 3).
     float* const own_fine = scratch.fine_path.data();
+    const std::int64_t member = close_.slot(i);
     std::fill(scratch.path.begin(), scratch.path.end(), 0.0f);
-    std::fill(scratch.fine_path.begin(), scratch.fine_path.end(), 0.0f);
+    if (member >= 0) std::fill(scratch.fine_path.begin(), scratch.fine_path.end(), 0.0f);
     const PeriodicState& s = *state_of_[i];
     const double radius = p.radius[i], inv_mass = 1.0 / p.mass(i);
     const double* tab = table_of_[i];
-    const std::int64_t member = close_.slot(i);
     const std::size_t sub = member >= 0 ? k_points : 1, ns = nq * sub;
     const double hs = h / static_cast<double>(sub);
     // The effects and the lone state at each sub-step (a member's shared sub-points are its phase points).
