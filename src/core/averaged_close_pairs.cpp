@@ -70,7 +70,7 @@ void AveragedIntegrator::evaluate_close(Simulation& sim, std::size_t q, int peri
       // The deviation: the last pass's path at the sub-point, else the straight drift there, else
       // (the history's first pass, kept at the Q points only) its value at the phase point.
       double hd[6];
-      if (fine_predicted_valid_) {  // the path the last pass left in this slot of fine_
+      if (fine_holds_path_) {  // the path the last pass left in this slot of fine_
         const float* e = &fine_[(m * ns + slot) * 6];
         std::copy(e, e + 6, hd);
       } else if (!on_predicted_path) {

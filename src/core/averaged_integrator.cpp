@@ -179,7 +179,7 @@ void AveragedIntegrator::integrate(Simulation& sim, int periods, bool commit) {
     path_.assign(n * nq * 3, 0.0f);
     path_max_.assign(n, 0.0);
   } else {
-    fine_predicted_valid_ = close_.any();
+    fine_holds_path_ = close_.any();
   }
   // The middle period of the step (the mean of the two middle ones for an even count), where the
   // corrector evaluates the effects.
@@ -198,6 +198,8 @@ void AveragedIntegrator::integrate(Simulation& sim, int periods, bool commit) {
   const bool writes_path = !commit || keep;
   struct Scratch {
     std::vector<Lone> lone;
+    std::vector<const float*> effects;  // per sub-step: the effects it integrates with
+    std::vector<std::int64_t> slot;     // per sub-step of a member: its slot in fine_ (-1: the phase point's)
     std::vector<float> path, fine_path;
   };
   auto one = [&](std::size_t i, Scratch& scratch) {
@@ -214,21 +216,23 @@ void AveragedIntegrator::integrate(Simulation& sim, int periods, bool commit) {
     const double* tab = table_of_[i];
     const std::size_t sub = member >= 0 ? k_points : 1, ns = nq * sub;
     const double hs = h / static_cast<double>(sub);
-    // The effects and the lone state at each sub-step (a member's shared sub-points are its phase points).
-    auto stored = [&](std::size_t f) { return fine_slot(f / sub, f % sub); };
-    auto effects_at = [&](std::size_t f) -> const float* {
-      const std::int64_t slot = member >= 0 ? stored(f) : -1;
-      return slot >= 0 ? &fine_[(static_cast<std::size_t>(member) * n_stored + static_cast<std::size_t>(slot)) * kPerPhase]
-                       : &per_phase_[(i * nq + f / sub) * kPerPhase];
-    };
+    // The effects and the lone state at each sub-step, resolved once per particle (a member's
+    // shared sub-points are its phase points).
+    std::vector<const float*>& effects = scratch.effects;
+    std::vector<std::int64_t>& slot = scratch.slot;
     if (member >= 0) {
       for (std::size_t f = 0; f < nf; ++f) {
-        const std::int64_t slot = stored(f);
-        const double* v = slot >= 0 ? fine_table_of_[i] + 4 * slot : tab + 4 * (f / sub);
+        slot[f] = fine_slot(f / sub, f % sub);
+        const std::size_t at = static_cast<std::size_t>(member) * n_stored + static_cast<std::size_t>(slot[f]);
+        effects[f] = slot[f] >= 0 ? &fine_[at * kPerPhase] : &per_phase_[(i * nq + f / sub) * kPerPhase];
+        const double* v = slot[f] >= 0 ? fine_table_of_[i] + 4 * slot[f] : tab + 4 * (f / sub);
         lone[f] = lone_at(v, radius, fine_slip_u[f], fine_drive_u[f], drag);
       }
     } else {
-      for (std::size_t q = 0; q < nq; ++q) lone[q] = lone_at(tab + 4 * q, radius, slip_u[q], drive_u[q], drag);
+      for (std::size_t q = 0; q < nq; ++q) {
+        effects[q] = &per_phase_[(i * nq + q) * kPerPhase];
+        lone[q] = lone_at(tab + 4 * q, radius, slip_u[q], drive_u[q], drag);
+      }
     }
     double dvx = dvx_[i], dvy = dvy_[i], dvz = dvz_[i], ox = 0.0, oy = 0.0, oz = 0.0;
     const int last = commit ? periods : mid_hi + 1;  // a prediction needs only the middle period
@@ -236,7 +240,7 @@ void AveragedIntegrator::integrate(Simulation& sim, int periods, bool commit) {
       const double px0 = ox, py0 = oy, pz0 = oz;  // displacement at the period start
       for (std::size_t f = 0; f < ns; ++f) {
         const std::size_t q = f / sub, k = f % sub;
-        const float* r = effects_at(f);
+        const float* r = effects[f];
         const Lone& l = lone[f];
         const double sx = l.s0x + r[0] - dvx, sy = r[1] - dvy, sz = l.s0z + r[2] - dvz;
         const double c = drag.coefficient(radius, std::sqrt(sx * sx + sy * sy + sz * sz));
@@ -245,10 +249,9 @@ void AveragedIntegrator::integrate(Simulation& sim, int periods, bool commit) {
         const double vix = r[0] + ratio * l.g0x + r[3] / c, viy = r[1] + r[4] / c, viz = r[2] + ratio * l.g0z + r[5] / c;
         const double one_minus_e = -std::expm1(-b * hs), lag = one_minus_e / b;
         const double vi[3] = {vix, viy, viz}, dv[3] = {dvx, dvy, dvz};
-        if (member >= 0 && !commit && (m == mid_lo || m == mid_hi) && stored(f) >= 0) {
+        if (member >= 0 && !commit && (m == mid_lo || m == mid_hi) && slot[f] >= 0) {
           const double o[3] = {ox, oy, oz};
-          const std::size_t slot = static_cast<std::size_t>(stored(f));
-          add_midpoint(&own_fine[slot * 6], mid_weight, o, dv, vi, b, hs);
+          add_midpoint(&own_fine[static_cast<std::size_t>(slot[f]) * 6], mid_weight, o, dv, vi, b, hs);
         }
         if (k == sub / 2) {
           // The path at the phase point (the interval's midpoint): the middle of this sub-step for
@@ -290,7 +293,10 @@ void AveragedIntegrator::integrate(Simulation& sim, int periods, bool commit) {
     p.x[i] += s.mean_x() * span + ox; p.y[i] += oy; p.z[i] += s.mean_z() * span + oz;
     p.vx[i] = vx0 + dvx; p.vy[i] = dvy; p.vz[i] = vz0 + dvz;
   };
-  auto scratch = [&] { return Scratch{std::vector<Lone>(nf), std::vector<float>(nq * 6), std::vector<float>(n_stored * 6)}; };
+  auto scratch = [&] {
+    return Scratch{std::vector<Lone>(nf), std::vector<const float*>(nf), std::vector<std::int64_t>(nf),
+                   std::vector<float>(nq * 6), std::vector<float>(n_stored * 6)};
+  };
   if (n >= kParallelThreshold) {
 #pragma omp parallel
     {
@@ -350,7 +356,7 @@ std::int64_t AveragedIntegrator::advance(Simulation& sim, std::int64_t max_ticks
   sim.update_neighbours();  // may reorder the particles
   look_up_states(sim.particles(), sim.dt());
   select_close_pairs(sim);
-  fine_predicted_valid_ = false;
+  fine_holds_path_ = false;
   sim.capture_step_start();
   evaluate_phases(sim, periods, predict_from_history(sim.particles(), periods, sim.dt()));
   for (int k = 0; k < params_.corrections; ++k) {

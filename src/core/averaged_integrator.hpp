@@ -116,12 +116,12 @@ class AveragedIntegrator final : public Integrator {
   std::vector<const double*> fine_table_of_;
   std::unordered_map<const PeriodicState*, std::vector<double>> fine_tables_;
   std::vector<float> fine_;
-  // fine_ holds, as per_phase_, the effects or the last pass's path (fine_predicted_valid_: a pass
-  // of this step wrote it), and after the last pass the member's deviation path off the chord of
+  // fine_ holds, as per_phase_, the effects or the last pass's path (fine_holds_path_: a pass of
+  // this step wrote it), and after the last pass the member's deviation path off the chord of
   // its last period at the K Q sub-step ends (as path_, 3 values each), which fits in its
   // fine_stride() values.
   std::vector<double> close_base_;  // per member: its sums at the phase point less its close pairs' (6)
-  bool fine_predicted_valid_ = false;
+  bool fine_holds_path_ = false;
   int fine_points() const { return close_.any() ? params_.close_pairs.points : 1; }
   // For an odd K the middle sub-point of each phase interval is the phase point itself: its
   // values are those of per_phase_ and the phase table, and are not stored again.
