@@ -63,6 +63,7 @@ add_library(sonodem_core
   src/core/averaged_integrator.cpp
   src/core/close_pairs.cpp
   src/core/averaged_close_pairs.cpp
+  src/core/averaged_share.cpp
   src/core/averaged_contacts.cpp
   src/core/path_history.cpp
   src/physics/periodic_state.cpp

@@ -7,16 +7,28 @@
 # Reports loop wall time per step, the forces and neighbour phases, the loop's CPU time (busiest
 # rank and all ranks: on a shared machine wall time mostly measures the other users), the MPI bytes sent per step (all ranks) and
 # each rank's peak memory (max RSS). Writes docs/bench/mpi_scaling-<host>.csv.
-# Usage: bench/mpi_scaling.sh [NPER (default 200000)] [STEPS (default 40)]
+# Usage: bench/mpi_scaling.sh [NPER (default 200000)] [STEPS (default 40)] [SCHEME (default exponential)]
+#   SCHEME averaged: the period-averaged integrator with the settings docs/configuration.md
+#   recommends for volumes (history predictor, 2 corrections); a step is one acoustic period.
+#   Writes docs/bench/mpi_scaling-<host>[-averaged].csv.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-nper=${1:-200000} steps=${2:-40}
+nper=${1:-200000} steps=${2:-40} scheme=${3:-exponential}
 prog=build-mpi/sonodem
 [ -x "$prog" ] || { echo "build the MPI program first: make mpi"; exit 1; }
 case=examples/flyash/142dB_2664_a432.toml
-dt=$(python3 -c "print(1 / (1400.0 * 250))")
+extra=()
+if [ "$scheme" = averaged ]; then
+  dt=$(python3 -c "print(1 / 1400.0)")
+  extra=(--set integrator.scheme=averaged --set integrator.predictor=history --set integrator.corrections=2)
+  suffix=-averaged
+else
+  dt=$(python3 -c "print(1 / (1400.0 * 250))")
+  extra=(--set integrator.scheme="$scheme")
+  suffix=
+fi
 t_end=$(python3 -c "print($steps * $dt)")
-out=docs/bench/mpi_scaling-$(hostname -s 2>/dev/null || echo host).csv
+out=docs/bench/mpi_scaling-$(hostname -s 2>/dev/null || echo host)$suffix.csv
 work=${TMPDIR:-/tmp}/sonodem_mpi_scaling
 mkdir -p docs/bench "$work"
 echo "kind,ranks,n,steps,loop_s,s_per_step,forces_s,neighbours_s,cpu_max_s,cpu_sum_s,cpu_s_per_step,bytes_per_step,max_rss_mb_per_rank" > "$out"
@@ -25,7 +37,7 @@ run() {  # run KIND RANKS N
   OMP_NUM_THREADS=1 mpirun --allow-run-as-root --oversubscribe -np "$np" /usr/bin/time -f "rss_kb %M" \
     "$prog" run "$case" -o "$work/$kind-$np-$n" --set volume.count="$n" --set wake.tangential=oseen \
     --set run.t_end="$t_end" --set output.interval="$t_end" --set output.histogram_interval="$t_end" \
-    --set output.vtk_interval=0 > "$log" 2>&1
+    --set output.vtk_interval=0 "${extra[@]}" > "$log" 2>&1
   local loop forces neigh bytes rss cpu_max cpu_sum
   loop=$(sed -n 's/^Loop time \([0-9.]*\) s.*/\1/p' "$log")
   forces=$(awk '$1 == "forces" {print $2}' "$log")

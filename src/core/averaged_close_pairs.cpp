@@ -59,7 +59,9 @@ void AveragedIntegrator::evaluate_close(Simulation& sim, std::size_t q, int peri
   const std::size_t ns = nq * stored_sub_points();  // stored sub-points per member
   const double period = sim.dt(), t0 = sim.time(), qf = ps.entrainment.frame_factor();
   const std::vector<std::uint32_t>& members = close_.members();
-  auto evaluate = [&](double t_field, double u, EffectSums& out) { evaluate_effects(sim, close_.list(), t_field, u, out); };
+  auto evaluate = [&](double t_field, double u, EffectSums& out) {
+    evaluate_effects(sim, close_.list(), &close_sources_, t_field, u, out);
+  };
   // The members at sub-point k of interval q (drift time drift_t [s], gas velocity u [m/s]).
   auto place_members = [&](std::size_t q, std::size_t k, double drift_t, double u) {
     const std::size_t slot = static_cast<std::size_t>(fine_slot(q, k));
@@ -95,8 +97,9 @@ void AveragedIntegrator::evaluate_close(Simulation& sim, std::size_t q, int peri
   const double tq = phase_time(q, nq, period);
   evaluate(t0 + tq, ps.field.velocity(t0 + tq), close);
   close_base_.resize(6 * members.size());
-  for (std::size_t m = 0; m < members.size(); ++m) {
+  for (std::size_t m = 0; m < members.size(); ++m) {  // the owners' members (their rows)
     const std::uint32_t i = members[m];
+    if (!mine(i)) continue;
     double* b = &close_base_[6 * m];
     b[0] = at_q.wx[i] - close.wx[i]; b[1] = at_q.wy[i] - close.wy[i]; b[2] = at_q.wz[i] - close.wz[i];
     b[3] = at_q.fx[i] - close.fx[i]; b[4] = at_q.fy[i] - close.fy[i]; b[5] = at_q.fz[i] - close.fz[i];
@@ -108,8 +111,9 @@ void AveragedIntegrator::evaluate_close(Simulation& sim, std::size_t q, int peri
     const double tf = phase_time(f, nf, period), u = ps.field.velocity(t0 + tf);
     place_members(q, k, tf + 0.5 * (periods - 1) * period, u);
     evaluate(t0 + tf, u, close);
-    for (std::size_t m = 0; m < members.size(); ++m) {
+    for (std::size_t m = 0; m < members.size(); ++m) {  // the others' slots still hold their paths
       const std::uint32_t i = members[m];
+      if (!mine(i)) continue;
       const double* b = &close_base_[6 * m];
       const double body = p.mass(i) * states_.body_acceleration(p.density[i]);  // in the lone state
       float* r = &fine_[(m * ns + static_cast<std::size_t>(slot)) * kPerPhase];

@@ -7,6 +7,7 @@
 #include "core/averaged_phase.hpp"
 #include "core/serialize.hpp"
 #include "core/simulation.hpp"
+#include "core/work_share.hpp"
 
 namespace sonodem {
 
@@ -91,14 +92,17 @@ void AveragedIntegrator::look_up_states(const Particles& p, double period) {
 
 // Every effect on the pairs of `list`, the particles at phase_ with the slips at the field time
 // t_field [s] (u [m/s]); completed with the other ranks' rows (MPI) and counted.
-void AveragedIntegrator::evaluate_effects(Simulation& sim, const NeighbourList& list, double t_field, double u,
+void AveragedIntegrator::evaluate_effects(Simulation& sim, const NeighbourList& list,
+                                          const std::vector<std::uint32_t>* sources, double t_field, double u,
                                           EffectSums& out) {
   const PhysicsSet& ps = sim.physics();
   out.reset(phase_.size());
-  const EffectContext ctx{phase_, list, sim.box(), ps.gas, ps.drag, ps.field, t_field, u, slip_x_, slip_y_, slip_z_};
+  const EffectContext ctx{phase_, list, sim.box(), ps.gas, ps.drag, ps.field, t_field, u, slip_x_, slip_y_, slip_z_,
+                          sources};
   for (const auto& effect : ps.effects) effect->accumulate(ctx, out);
-  if (WorkShare* share = sim.work_share()) share->share_sums(out);
-  sim.mutable_counters().pair_evaluations += out.pair_evaluations;
+  // Under MPI each process reads only its own rows' sums (the owners integrate their particles);
+  // the counts are summed over the processes once per step.
+  own_evaluations_ += out.pair_evaluations;
 }
 
 // Every effect at Q phase points of the middle period of the step, at the oscillating positions
@@ -121,7 +125,7 @@ void AveragedIntegrator::evaluate_phases(Simulation& sim, int periods, bool on_p
     const double tq = phase_time(q, nq, period);
     const double drift_t = tq + 0.5 * (periods - 1) * period;  // time of the middle period's phase point
     const double u = ps.field.velocity(t0 + tq);
-    for (std::size_t i = 0; i < n; ++i) {
+    auto place = [&](std::size_t i) {
       const PeriodicState& s = *state_of_[i];
       const double* tab = table_of_[i] + 4 * q;
       const double vx = tab[0], vz = tab[1], xx = tab[2], xz = tab[3];
@@ -143,10 +147,16 @@ void AveragedIntegrator::evaluate_phases(Simulation& sim, int periods, bool on_p
         double* hd = &held_[6 * static_cast<std::size_t>(m)];
         hd[0] = ox; hd[1] = oy; hd[2] = oz; hd[3] = dvx; hd[4] = dvy; hd[5] = dvz;
       }
+    };
+    // Under MPI only the particles the own rows read (the others' phase values are not used).
+    if (owner_) {
+      for (const std::uint32_t i : list_sources_) place(i);
+    } else {
+      for (std::size_t i = 0; i < n; ++i) place(i);
     }
-    evaluate_effects(sim, sim.neighbour_list(), t0 + tq, u, sums);
+    evaluate_effects(sim, sim.neighbour_list(), owner_ ? &list_sources_ : nullptr, t0 + tq, u, sums);
     if (close_.any()) evaluate_close(sim, q, periods, on_predicted_path, sums);
-    for (std::size_t i = 0; i < n; ++i) {
+    for (const std::uint32_t i : owned_) {  // the others' slots still hold their paths
       float* r = &per_phase_[(i * nq + q) * kPerPhase];
       // The body forces are in the lone state already: F is what the pair effects add.
       const double body = p.mass(i) * states_.body_acceleration(p.density[i]);
@@ -297,17 +307,19 @@ void AveragedIntegrator::integrate(Simulation& sim, int periods, bool commit) {
     return Scratch{std::vector<Lone>(nf), std::vector<const float*>(nf), std::vector<std::int64_t>(nf),
                    std::vector<float>(nq * 6), std::vector<float>(n_stored * 6)};
   };
-  if (n >= kParallelThreshold) {
+  const std::size_t n_owned = owned_.size();
+  if (n_owned >= kParallelThreshold) {
 #pragma omp parallel
     {
       Scratch own = scratch();
 #pragma omp for schedule(static)
-      for (std::size_t i = 0; i < n; ++i) one(i, own);
+      for (std::size_t k = 0; k < n_owned; ++k) one(owned_[k], own);
     }
   } else {
     Scratch own = scratch();
-    for (std::size_t i = 0; i < n; ++i) one(i, own);
+    for (std::size_t k = 0; k < n_owned; ++k) one(owned_[k], own);
   }
+  share_owned(sim, commit, writes_path);
   if (keep) history_.keep(p, per_phase_, nq * 6);
 }
 
@@ -356,6 +368,7 @@ std::int64_t AveragedIntegrator::advance(Simulation& sim, std::int64_t max_ticks
   sim.update_neighbours();  // may reorder the particles
   look_up_states(sim.particles(), sim.dt());
   select_close_pairs(sim);
+  find_owned(sim);
   fine_holds_path_ = false;
   sim.capture_step_start();
   evaluate_phases(sim, periods, predict_from_history(sim.particles(), periods, sim.dt()));
@@ -364,6 +377,9 @@ std::int64_t AveragedIntegrator::advance(Simulation& sim, std::int64_t max_ticks
     evaluate_phases(sim, periods, true);
   }
   integrate(sim, periods, true);
+  WorkShare* share = sim.work_share();
+  sim.mutable_counters().pair_evaluations += share ? share->sum(own_evaluations_) : own_evaluations_;
+  own_evaluations_ = 0;
   periods_ = periods;
   ++steps_;
   return periods;

@@ -73,7 +73,9 @@ class AveragedIntegrator final : public Integrator {
   void select_close_pairs(Simulation& sim);
   // The close pairs at phase point q and at its K sub-points; fills fine_ from the full sums at q.
   void evaluate_close(Simulation& sim, std::size_t q, int periods, bool on_predicted_path, const EffectSums& at_q);
-  void evaluate_effects(Simulation& sim, const NeighbourList& list, double t_field_s, double u_m_s, EffectSums& out);
+  // sources: EffectContext::sources (null: all particles).
+  void evaluate_effects(Simulation& sim, const NeighbourList& list, const std::vector<std::uint32_t>* sources,
+                        double t_field_s, double u_m_s, EffectSums& out);
   void evaluate_phases(Simulation& sim, int periods, bool on_predicted_path);
   void integrate(Simulation& sim, int periods, bool commit);
   // Fills per_phase_ with this step's first path from the kept history (particles matched by id and radius;
@@ -136,6 +138,19 @@ class AveragedIntegrator final : public Integrator {
     if (k == shared) return -1;
     return static_cast<std::int64_t>(q * stored_sub_points() + (k < shared ? k : k - 1));
   }
+  // Several processes (src/parallel): each evaluates the effects on its own particles and
+  // integrates them; their paths and end states are then shared (share_owned), so that every
+  // process continues from the same state. Set at each step.
+  std::vector<std::uint32_t> owned_;     // this process's particles, in index order
+  const int* owner_ = nullptr;           // owner of each particle; null: all are this process's
+  int rank_ = 0;
+  std::vector<int> member_owner_;        // owner of each close-pair member
+  std::vector<std::uint32_t> list_sources_, close_sources_;  // what the own rows and the close pairs read
+  std::uint64_t own_evaluations_ = 0;    // pair evaluations of this step on this process
+  bool mine(std::size_t i) const { return !owner_ || owner_[i] == rank_; }
+  void find_owned(const Simulation& sim);
+  // After an integration pass: the owners' paths (and, when `commit`, end states) on every process.
+  void share_owned(Simulation& sim, bool commit, bool paths);
   Particles phase_;                      // the particles at one phase point
   std::vector<double> slip_x_, slip_y_, slip_z_;
 };

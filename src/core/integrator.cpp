@@ -7,7 +7,7 @@
 namespace sonodem {
 
 void Rates::resize(std::size_t n) {
-  for (auto* v : {&ux, &uy, &uz, &beta, &ax, &ay, &az}) v->assign(n, 0.0);
+  for (auto* v : {&ux, &uy, &uz, &beta, &ax, &ay, &az}) v->resize(n);
 }
 
 // docs/model.md 7, "exponential": exact solution over dt [s] of dv/dt = beta (u* - v) + a_ext.

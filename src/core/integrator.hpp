@@ -43,7 +43,7 @@ struct Rates {
   std::vector<double> ux, uy, uz;  // u* [m/s]
   std::vector<double> beta;        // C/m [1/s]
   std::vector<double> ax, ay, az;  // a_ext [m/s^2]
-  void resize(std::size_t n);
+  void resize(std::size_t n);  // values unset: an evaluation writes every one
 };
 
 // Exact integration over dt with frozen rates ("exponential" scheme); frame_dx [m] is the

@@ -109,6 +109,18 @@ void NeighbourList::keep_rows(const std::vector<char>& keep) {
   finish();
 }
 
+void NeighbourList::sources(std::vector<std::uint32_t>& out) const {
+  std::vector<char> read(particles(), 0);
+  for (std::size_t i = 0; i < particles(); ++i) {
+    if (start_[i] == start_[i + 1]) continue;
+    read[i] = 1;
+    for (std::uint32_t k = start_[i]; k < start_[i + 1]; ++k) read[partner(k)] = 1;
+  }
+  out.clear();
+  for (std::size_t i = 0; i < read.size(); ++i)
+    if (read[i]) out.push_back(static_cast<std::uint32_t>(i));
+}
+
 void NeighbourList::build_all_pairs(std::size_t n) {
   clear();
   reserve(n * (n > 0 ? n - 1 : 0));

@@ -97,6 +97,9 @@ class NeighbourList {
   void remap(const std::vector<std::uint32_t>& new_index);
   // Empties the rows of particles with keep[i] == 0 (another process computes them).
   void keep_rows(const std::vector<char>& keep);
+  // Every particle an evaluation over this list reads, in increasing order: the particles with a
+  // non-empty row and their partners (see EffectContext::sources).
+  void sources(std::vector<std::uint32_t>& out) const;
 
   void save(std::ostream& out) const;
   void load(std::istream& in);

@@ -66,13 +66,22 @@ const Rates& Simulation::evaluate_rates(double t_field) {
     slip_z_[j] = -p.vz[j];
   }
   sums_.reset(n);
+  // Under several processes, each computes its own particles' rates (share_rates brings the rest)
+  // from its own rows, which read the source terms of only some particles.
+  const int* owner = share_ && share_->owners().size() == n ? share_->owners().data() : nullptr;
+  const int me = share_ ? share_->rank() : 0;
+  if (owner && sources_key_ != std::pair{counters_.neighbour_builds, counters_.merges}) {
+    neighbours_.sources(sources_);
+    sources_key_ = {counters_.neighbour_builds, counters_.merges};
+  }
   const EffectContext ctx{p, neighbours_, box_, physics_.gas, physics_.drag, physics_.field, t_field, u,
-                          slip_x_, slip_y_, slip_z_};
+                          slip_x_, slip_y_, slip_z_, owner ? &sources_ : nullptr};
   for (const auto& effect : physics_.effects) effect->accumulate(ctx, sums_);
 
   rates_.resize(n);
   const double target = physics_.entrainment.target_factor();
   for (std::size_t i = 0; i < n; ++i) {
+    if (owner && owner[i] != me) continue;
     const double sx = slip_x_[i] + sums_.wx[i], sy = slip_y_[i] + sums_.wy[i], sz = slip_z_[i] + sums_.wz[i];
     const double slip = std::sqrt(sx * sx + sy * sy + sz * sz);
     const double inv_mass = 1.0 / p.mass(i);

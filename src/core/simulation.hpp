@@ -171,6 +171,9 @@ class Simulation {
   std::vector<double> slip_x_, slip_y_, slip_z_;
   EffectSums sums_;
   Rates rates_;
+  // Under MPI: the particles the own rows read, for the list of (neighbour builds, merges).
+  std::vector<std::uint32_t> sources_;
+  std::pair<std::int64_t, std::int64_t> sources_key_{-1, -1};
   StepStart start_;
 };
 

@@ -2,6 +2,7 @@
 // The message passing the simulation needs, behind one interface (the LAMMPS "Comm"): a serial
 // implementation for the single-machine build and one over an MPI communicator (mpi_comm.hpp,
 // only in the MPI build). Every call is collective over the ranks of the communicator.
+#include <algorithm>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -16,8 +17,11 @@ class Comm {
   virtual int size() const = 0;
   // Every rank's bytes, concatenated in rank order, on every rank; counts[r] = bytes of rank r.
   virtual std::vector<char> allgather(const std::vector<char>& mine, std::vector<std::size_t>& counts) = 0;
-  // As allgather when every rank already knows the counts (one collective call instead of two).
-  virtual std::vector<char> allgather_known(const std::vector<char>& mine, const std::vector<std::size_t>& counts) = 0;
+  // As allgather when every rank already knows the counts (one collective call instead of two),
+  // of `bytes` bytes at `mine`, into the first sum(counts) bytes of out. out only grows, so that
+  // its storage is neither reallocated nor zeroed from call to call (up to 100 MB per call).
+  virtual void allgather_known(const char* mine, std::size_t bytes, const std::vector<std::size_t>& counts,
+                               std::vector<char>& out) = 0;
   // Every rank's bytes on rank 0 (empty elsewhere), as allgather.
   virtual std::vector<char> gather(const std::vector<char>& mine, std::vector<std::size_t>& counts) = 0;
   virtual std::uint64_t sum(std::uint64_t v) = 0;
@@ -41,8 +45,10 @@ class SerialComm final : public Comm {
     counts = {mine.size()};
     return mine;
   }
-  std::vector<char> allgather_known(const std::vector<char>& mine, const std::vector<std::size_t>&) override {
-    return mine;
+  void allgather_known(const char* mine, std::size_t bytes, const std::vector<std::size_t>&,
+                       std::vector<char>& out) override {
+    if (out.size() < bytes) out.resize(bytes);
+    std::copy(mine, mine + bytes, out.begin());
   }
   std::vector<char> gather(const std::vector<char>& mine, std::vector<std::size_t>& counts) override {
     return allgather(mine, counts);

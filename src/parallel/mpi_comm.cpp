@@ -41,17 +41,21 @@ std::vector<char> MpiComm::allgather(const std::vector<char>& mine, std::vector<
   MPI_Allgather(&my_count, 1, MPI_UINT64_T, all.data(), 1, MPI_UINT64_T, comm_);
   counts.assign(all.begin(), all.end());
   bytes_sent += sizeof my_count * static_cast<std::uint64_t>(n - 1);
-  return allgather_known(mine, counts);
+  std::vector<char> out;
+  allgather_known(mine.data(), mine.size(), counts, out);
+  out.resize(std::accumulate(counts.begin(), counts.end(), std::size_t{0}));
+  return out;
 }
 
-std::vector<char> MpiComm::allgather_known(const std::vector<char>& mine, const std::vector<std::size_t>& counts) {
+void MpiComm::allgather_known(const char* mine, std::size_t bytes, const std::vector<std::size_t>& counts,
+                              std::vector<char>& out) {
   const auto c = as_ints(counts);
   const auto d = offsets(c);
-  std::vector<char> out(static_cast<std::size_t>(d.back() + c.back()));
-  if (out.empty()) return out;  // nothing to send anywhere (contact searches, mostly)
-  MPI_Allgatherv(mine.data(), static_cast<int>(mine.size()), MPI_BYTE, out.data(), c.data(), d.data(), MPI_BYTE, comm_);
-  bytes_sent += mine.size() * static_cast<std::uint64_t>(size() - 1);
-  return out;
+  const auto total = static_cast<std::size_t>(d.back() + c.back());
+  if (total == 0) return;  // nothing to send anywhere (contact searches, mostly)
+  if (out.size() < total) out.resize(total);
+  MPI_Allgatherv(mine, static_cast<int>(bytes), MPI_BYTE, out.data(), c.data(), d.data(), MPI_BYTE, comm_);
+  bytes_sent += bytes * static_cast<std::uint64_t>(size() - 1);
 }
 
 std::vector<char> MpiComm::gather(const std::vector<char>& mine, std::vector<std::size_t>& counts) {

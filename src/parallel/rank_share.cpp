@@ -1,6 +1,7 @@
 #include "parallel/rank_share.hpp"
 
 #include <algorithm>
+#include <cstring>
 
 namespace sonodem {
 
@@ -18,44 +19,55 @@ RankShare::RankShare(Comm& comm, const Domain& domain, VerletCellStrategy& strat
   strategy_.set_partition(comm_.rank(), [d = domain_](const Vec3& p) { return d.rank_of(p); });
 }
 
-void RankShare::share_rates(Rates& r, std::uint64_t& pair_evaluations) {
-  std::vector<double>* fields[] = {&r.ux, &r.uy, &r.uz, &r.beta, &r.ax, &r.ay, &r.az};
-  share_fields(fields, std::size(fields), pair_evaluations);
-}
-
-void RankShare::share_sums(EffectSums& s) {
-  std::vector<double>* fields[] = {&s.wx, &s.wy, &s.wz, &s.fx, &s.fy, &s.fz};
-  share_fields(fields, std::size(fields), s.pair_evaluations);
-}
-
-void RankShare::share_fields(std::vector<double>* const* fields, std::size_t count, std::uint64_t& pair_evaluations) {
+void RankShare::share_blocks(std::span<const SharedColumn> columns, const std::vector<int>& owner) {
   if (comm_.size() == 1) return;
-  const std::vector<int>& owner = strategy_.owners();
   const int me = comm_.rank();
-  const std::size_t n = fields[0]->size();
-  const std::size_t kPerParticle = count * sizeof(double);
-  // Every rank knows every owner: the sizes need no exchange. Each part starts with the rank's
-  // count of pair evaluations, then its particles' rates in increasing index order.
-  std::vector<std::size_t> counts(static_cast<std::size_t>(comm_.size()), sizeof(std::uint64_t));
-  for (std::size_t i = 0; i < n; ++i) counts[static_cast<std::size_t>(owner[i])] += kPerParticle;
-  send_.clear();
-  send_.reserve(counts[static_cast<std::size_t>(me)]);
-  pack(send_, pair_evaluations);
-  for (std::size_t i = 0; i < n; ++i)
-    if (owner[i] == me)
-      for (std::size_t f = 0; f < count; ++f) pack(send_, (*fields[f])[i]);
-  const std::vector<char> all = comm_.allgather_known(send_, counts);
-  std::vector<const char*> cursor(counts.size());
-  const char* base = all.data();
-  pair_evaluations = 0;
-  for (std::size_t k = 0; k < counts.size(); ++k) {
-    cursor[k] = base;
-    pair_evaluations += unpack<std::uint64_t>(cursor[k]);
-    base += counts[k];
+  const std::size_t n = owner.size(), ranks = static_cast<std::size_t>(comm_.size());
+  // The owners' index ranges (particles are sorted by cell, so a brick's particles come in long
+  // runs), and every rank's block count: every rank knows every owner, so the sizes need no
+  // exchange.
+  runs_.clear();
+  std::vector<std::size_t> owned(ranks, 0);
+  for (std::size_t i = 0; i < n;) {
+    const int r = owner[i];
+    std::size_t end = i + 1;
+    while (end < n && owner[end] == r) ++end;
+    runs_.push_back({i, end, r});
+    owned[static_cast<std::size_t>(r)] += end - i;
+    i = end;
   }
-  for (std::size_t i = 0; i < n; ++i) {
-    const char*& c = cursor[static_cast<std::size_t>(owner[i])];
-    for (std::size_t f = 0; f < count; ++f) (*fields[f])[i] = unpack<double>(c);
+  // Each rank's part: column by column, its blocks in increasing index order.
+  std::size_t row = 0;  // bytes per block, all columns
+  for (const SharedColumn& c : columns) row += c.bytes;
+  std::vector<std::size_t> counts(ranks), start(ranks);
+  for (std::size_t r = 0, at = 0; r < ranks; ++r) {
+    counts[r] = owned[r] * row;
+    start[r] = at;
+    at += counts[r];
+  }
+  const std::size_t mine = counts[static_cast<std::size_t>(me)];
+  if (send_.size() < mine) send_.resize(mine);  // grows only: no zeroing from call to call
+  char* out = send_.data();
+  for (const SharedColumn& c : columns)
+    for (const Run& run : runs_)
+      if (run.rank == me) {
+        const std::size_t bytes = (run.end - run.begin) * c.bytes;
+        std::memcpy(out, static_cast<const char*>(c.data) + run.begin * c.bytes, bytes);
+        out += bytes;
+      }
+  comm_.allgather_known(send_.data(), mine, counts, recv_);
+  std::vector<std::size_t> taken(ranks, 0);  // blocks of each rank's part read so far
+  for (const Run& run : runs_) {
+    const auto r = static_cast<std::size_t>(run.rank);
+    if (run.rank != me) {
+      std::size_t column_start = start[r];
+      for (const SharedColumn& c : columns) {
+        std::memcpy(static_cast<char*>(c.data) + run.begin * c.bytes, recv_.data() + column_start + taken[r] * c.bytes,
+                    (run.end - run.begin) * c.bytes);
+        column_start += owned[r] * c.bytes;
+      }
+    }
+    taken[r] += run.end - run.begin;
   }
 }
 

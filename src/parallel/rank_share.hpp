@@ -19,8 +19,10 @@ class RankShare final : public WorkShare {
   // Partitions the strategy's rows among the ranks of comm by the bricks of domain.
   RankShare(Comm& comm, const Domain& domain, VerletCellStrategy& strategy);
 
-  void share_rates(Rates& rates, std::uint64_t& pair_evaluations) override;
-  void share_sums(EffectSums& sums) override;
+  const std::vector<int>& owners() const override { return strategy_.owners(); }
+  int rank() const override { return comm_.rank(); }
+  void share_blocks(std::span<const SharedColumn> columns, const std::vector<int>& owner) override;
+  std::uint64_t sum(std::uint64_t v) override { return comm_.sum(v); }
   double min(double v) override { return comm_.min(v); }
   void share_pairs(std::vector<ContactPair>& pairs) override;
 
@@ -28,13 +30,15 @@ class RankShare final : public WorkShare {
   Comm& comm() { return comm_; }
 
  private:
-  // The owners' values of every particle in each of the fields, on every rank.
-  void share_fields(std::vector<double>* const* fields, std::size_t count, std::uint64_t& pair_evaluations);
-
   Comm& comm_;
   Domain domain_;
   VerletCellStrategy& strategy_;
-  std::vector<char> send_;
+  struct Run {
+    std::size_t begin, end;  // particles [begin, end) ...
+    int rank;                // ... owned by this rank
+  };
+  std::vector<Run> runs_;
+  std::vector<char> send_, recv_;
 };
 
 // Collective: the whole neighbour list and contact candidates on rank 0 (for its checkpoint);

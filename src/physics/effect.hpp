@@ -31,7 +31,21 @@ struct EffectContext {
   const std::vector<double>& slip_x;
   const std::vector<double>& slip_y;
   const std::vector<double>& slip_z;
+  // The particles whose source terms the rows read (NeighbourList::sources), in increasing order;
+  // null: all. The others' per-particle terms are neither computed nor read (the close pairs of
+  // the averaged integrator, another process's particles).
+  const std::vector<std::uint32_t>* sources = nullptr;
 };
+
+// f(j) for every source particle j of ctx.
+template <class Fn>
+void for_each_source(const EffectContext& ctx, Fn&& f) {
+  if (ctx.sources) {
+    for (const std::uint32_t j : *ctx.sources) f(static_cast<std::size_t>(j));
+  } else {
+    for (std::size_t j = 0; j < ctx.particles.size(); ++j) f(j);
+  }
+}
 
 // What effects add to, per particle (structure of arrays, zeroed before each evaluation).
 struct EffectSums {

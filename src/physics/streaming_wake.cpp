@@ -113,7 +113,7 @@ void StreamingWake::update_sources(const EffectContext& ctx) const {
   records_.resize(8 * n + 8);
   double* rec = aligned_records();
   const std::complex<double> phase = std::exp(std::complex<double>(0.0, -ctx.field.omega() * ctx.t_field));
-  for (std::size_t j = 0; j < n; ++j) {
+  for_each_source(ctx, [&](std::size_t j) {
     Source& s = sources_[j];
     if (s.radius_m != p.radius[j] || s.density != p.density[j]) s = make_source(p.radius[j], p.density[j], ctx);
     const std::complex<double> amp = s.slip * phase, alpha = amp * s.a_scaled, beta = amp * s.b_scaled;
@@ -121,7 +121,7 @@ void StreamingWake::update_sources(const EffectContext& ctx) const {
     double* r = rec + 8 * j;
     r[0] = p.x[j]; r[1] = p.y[j]; r[2] = p.z[j]; r[3] = static_cast<double>(s.offset);
     r[4] = s.w_re_m_s; r[5] = alpha.real(); r[6] = beta.real(); r[7] = beta.imag();
-  }
+  });
 }
 
 double* StreamingWake::aligned_records() const {

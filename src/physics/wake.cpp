@@ -97,10 +97,10 @@ void Wake::accumulate(const EffectContext& ctx, EffectSums& sums) const {
   const Particles& p = ctx.particles;
   const std::size_t n = p.size();
   eux_.resize(n); euy_.resize(n); euz_.resize(n); k_.resize(n); a0_.resize(n);
-  for (std::size_t j = 0; j < n; ++j) {
+  for_each_source(ctx, [&](std::size_t j) {
     const WakeSource s = make_wake_source({ctx.slip_x[j], ctx.slip_y[j], ctx.slip_z[j]}, p.radius[j], ctx.drag);
     eux_[j] = s.e_u.x; euy_[j] = s.e_u.y; euz_[j] = s.e_u.z; k_[j] = s.k; a0_[j] = s.a0;
-  }
+  });
   const double sigma = tangential_sign(params_.tangential);
   // No infinities here: this file is compiled with -ffast-math (finite math only).
   const double rc2 = params_.cutoff_m > 0.0 ? params_.cutoff_m * params_.cutoff_m : std::numeric_limits<double>::max();
@@ -113,11 +113,12 @@ void Wake::accumulate(const EffectContext& ctx, EffectSums& sums) const {
   // row is short (fewer particles than one vector).
   records_.resize(8 * n + 8);
   double* rec = records_.data() + (8 - (reinterpret_cast<std::uintptr_t>(records_.data()) / 8) % 8) % 8;
-  for (std::size_t j = 0; j < n && n > kShortRow; ++j) {
-    double* r = rec + 8 * j;
-    r[0] = p.x[j]; r[1] = p.y[j]; r[2] = p.z[j];
-    r[3] = eux_[j]; r[4] = euy_[j]; r[5] = euz_[j]; r[6] = k_[j]; r[7] = a0_[j];
-  }
+  if (n > kShortRow)
+    for_each_source(ctx, [&](std::size_t j) {
+      double* r = rec + 8 * j;
+      r[0] = p.x[j]; r[1] = p.y[j]; r[2] = p.z[j];
+      r[3] = eux_[j]; r[4] = euy_[j]; r[5] = euz_[j]; r[6] = k_[j]; r[7] = a0_[j];
+    });
   const PackedEntries entries = nl.packed();
   auto long_row = [&](std::size_t i, double* w) {
     return avx512::wake_row(rec, entries, p.x[i], p.y[i], p.z[i], nl.begin(i), nl.end(i), rc2, sigma, w);
@@ -128,6 +129,7 @@ void Wake::accumulate(const EffectContext& ctx, EffectSums& sums) const {
   auto long_row = [&](std::size_t i, double* w) { return wake_row(d, i, nl.begin(i), nl.end(i), w); };
 #endif
   auto row = [&](std::size_t i) -> std::uint64_t {
+    if (nl.end(i) == nl.begin(i)) return 0;  // no partners (or, under MPI, another rank's row)
     double w[3];
     const std::uint64_t count =
         nl.end(i) - nl.begin(i) < kShortRow

@@ -8,6 +8,9 @@
 
 #include "cases/ensemble.hpp"
 #include "core/verlet_list.hpp"
+#include "helpers.hpp"
+#include "physics/radiation_pressure.hpp"
+#include "physics/streaming_wake.hpp"
 #include "io/case_def.hpp"
 #include "parallel/domain.hpp"
 
@@ -71,6 +74,70 @@ TEST(PartitionedVerlet, RanksTogetherBuildExactlyTheRowsOfOneProcess) {
   }
   EXPECT_EQ(rows_seen, whole.size());
   EXPECT_EQ(contacts_seen, one.contacts_list().size());
+}
+
+// Another rank's rows are empty, so the effects compute the source terms of only the particles
+// the own rows read (NeighbourList::sources). The own rows get exactly the sums of a full
+// evaluation, even when every other particle's inputs are wrong.
+TEST(PartitionedVerlet, EffectsReadOnlyTheSourcesOfTheOwnRows) {
+  const double edge = 1e-3, rc = 0.25 * edge;
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(0.0, edge), vel(-0.3, 0.3), rad(1e-6, 4e-6);
+  Particles p;
+  for (int i = 0; i < 600; ++i) p.push_back({u(rng), u(rng), u(rng)}, {vel(rng), vel(rng), vel(rng)}, rad(rng), 2400, i);
+  const Domain d(3, edge);
+  VerletCellStrategy s(VerletParams{rc, 0.05 * edge});
+  s.set_partition(1, [&](const Vec3& x) { return d.rank_of(x); });
+  NeighbourList mine;
+  const Box box = Box::cube(edge);
+  s.build(p, box, mine);
+  const std::size_t n = p.size();
+  std::vector<std::uint32_t> sources;
+  mine.sources(sources);
+  std::vector<char> is_source(n, 0);
+  for (const std::uint32_t j : sources) is_source[j] = 1;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (mine.begin(i) == mine.end(i)) continue;
+    EXPECT_TRUE(is_source[i]);
+    for (std::uint32_t k = mine.begin(i); k < mine.end(i); ++k) EXPECT_TRUE(is_source[mine.partner(k)]);
+  }
+  ASSERT_GT(sources.size(), n / 3);
+  ASSERT_LT(sources.size(), n);  // a proper subset, or the test shows nothing
+
+  PhysicsSet ps = test::bare_physics(1000.0, 0.5, DragLaw::oseen);
+  // Fresh instances for each evaluation: effects keep per-particle scratch between calls.
+  auto make_effects = [&] {
+    std::vector<std::unique_ptr<Effect>> e;
+    e.push_back(std::make_unique<Wake>(WakeParams{TangentialConvention::paper, rc}));
+    e.push_back(std::make_unique<Wake>(WakeParams{TangentialConvention::oseen, rc}));
+    e.push_back(make_radiation_pressure("viscous", ps.gas, ps.field.omega(), rc));
+    e.push_back(make_radiation_pressure("inviscid", ps.gas, ps.field.omega(), rc));
+    e.push_back(std::make_unique<StreamingWake>(StreamingWakeParams{rc, true, default_streaming_table()}));
+    return e;
+  };
+  const auto effects = make_effects(), fresh = make_effects();
+  std::vector<double> sx(n), sy(n), sz(n);
+  for (std::size_t j = 0; j < n; ++j) { sx[j] = 0.5 - p.vx[j]; sy[j] = -p.vy[j]; sz[j] = -p.vz[j]; }
+  Particles wrong = p;
+  std::vector<double> wx = sx, wy = sy, wz = sz;
+  for (std::size_t j = 0; j < n; ++j)
+    if (!is_source[j]) { wrong.radius[j] = 9e-6; wrong.density[j] = 900; wx[j] = 40.0; wy[j] = -20.0; wz[j] = 30.0; }
+  for (std::size_t e = 0; e < effects.size(); ++e) {
+    const Effect* effect = effects[e].get();
+    EffectSums full, restricted;
+    full.reset(n);
+    restricted.reset(n);
+    effect->accumulate(EffectContext{p, mine, box, ps.gas, ps.drag, ps.field, 1e-4, 0.3, sx, sy, sz}, full);
+    fresh[e]->accumulate(EffectContext{wrong, mine, box, ps.gas, ps.drag, ps.field, 1e-4, 0.3, wx, wy, wz, &sources},
+                         restricted);
+    EXPECT_GT(full.pair_evaluations, 0u) << effect->name();
+    EXPECT_EQ(restricted.pair_evaluations, full.pair_evaluations) << effect->name();
+    for (std::size_t i = 0; i < n; ++i) {
+      if (mine.begin(i) == mine.end(i)) continue;
+      for (auto m : {&EffectSums::wx, &EffectSums::wy, &EffectSums::wz, &EffectSums::fx, &EffectSums::fy, &EffectSums::fz})
+        ASSERT_EQ((restricted.*m)[i], (full.*m)[i]) << effect->name() << " particle " << i;
+    }
+  }
 }
 
 TEST(Ensemble, SeedsAndSweeps) {

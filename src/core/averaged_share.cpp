@@ -1,0 +1,42 @@
+// The period-averaged integrator on several processes (docs/mpi.md, "The period-averaged
+// integrator on several ranks"): each process evaluates the effects on the rows of its own
+// particles and integrates them; the paths and end states they give are then shared, so that
+// every process continues from the same state, bit for bit as in one process.
+#include "core/averaged_integrator.hpp"
+#include "core/simulation.hpp"
+#include "core/work_share.hpp"
+
+namespace sonodem {
+
+void AveragedIntegrator::find_owned(const Simulation& sim) {
+  const WorkShare* share = sim.work_share();
+  const std::size_t n = sim.particles().size();
+  owned_particles(share, n, owned_);
+  owner_ = share && share->owners().size() == n ? share->owners().data() : nullptr;
+  rank_ = share ? share->rank() : 0;
+  member_owner_.clear();
+  for (const std::uint32_t i : close_.members()) member_owner_.push_back(owner_ ? owner_[i] : rank_);
+  if (owner_) sim.neighbour_list().sources(list_sources_);
+  if (close_.any()) close_.list().sources(close_sources_);
+}
+
+void AveragedIntegrator::share_owned(Simulation& sim, bool commit, bool paths) {
+  WorkShare* share = sim.work_share();
+  if (!share || !owner_) return;
+  const std::size_t nq = static_cast<std::size_t>(params_.phase_points);
+  Particles& p = sim.mutable_particles();
+  std::vector<SharedColumn> columns;
+  if (paths) columns.push_back({per_phase_.data(), nq * 6 * sizeof(float)});
+  if (commit) {
+    for (std::vector<double>* v : {&p.x, &p.y, &p.z, &p.vx, &p.vy, &p.vz, &path_max_})
+      columns.push_back({v->data(), sizeof(double)});
+    columns.push_back({path_.data(), nq * 3 * sizeof(float)});
+  }
+  share->share_blocks(columns, share->owners());
+  if (close_.any()) {
+    const SharedColumn fine{fine_.data(), fine_stride() * sizeof(float)};
+    share->share_blocks(std::span(&fine, 1), member_owner_);
+  }
+}
+
+}  // namespace sonodem
