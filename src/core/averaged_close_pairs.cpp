@@ -3,6 +3,7 @@
 #include "core/averaged_integrator.hpp"
 #include "core/averaged_phase.hpp"
 #include "core/simulation.hpp"
+#include "core/work_share.hpp"
 
 namespace sonodem {
 
@@ -33,13 +34,15 @@ void AveragedIntegrator::select_close_pairs(Simulation& sim) {
   const Particles& p = sim.particles();
   const std::size_t n = p.size();
   close_.select(p, sim.neighbour_list(), amplitude_, params_.phase_points, params_.close_pairs);
-  if (WorkShare* share = sim.work_share()) {  // the members of the other ranks' rows (MPI)
-    EffectSums flags;
-    flags.reset(n);
-    for (const std::uint32_t i : close_.members()) flags.wx[i] = 1.0;
-    share->share_sums(flags);
+  if (WorkShare* share = sim.work_share(); share && share->owners().size() == n) {
+    // The members of the other ranks' rows (MPI). Closeness is symmetric, so the owner of each
+    // particle knows from its own row whether it is a member: one byte per particle is shared.
+    std::vector<char> flags(n, 0);
+    for (const std::uint32_t i : close_.members()) flags[i] = 1;
+    const SharedColumn column{flags.data(), 1};
+    share->share_blocks(std::span(&column, 1), share->owners());
     for (std::size_t i = 0; i < n; ++i)
-      if (flags.wx[i] != 0.0) close_.set_member(i);
+      if (flags[i]) close_.set_member(i);
     close_.finish_members();
   }
   fine_table_of_.assign(n, nullptr);

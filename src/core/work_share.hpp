@@ -45,13 +45,6 @@ class WorkShare {
     share_blocks(columns, owners());
     pair_evaluations = sum(pair_evaluations);
   }
-  // The same for the raw effect sums.
-  void share_sums(EffectSums& s) {
-    const SharedColumn columns[] = {{s.wx.data(), 8}, {s.wy.data(), 8}, {s.wz.data(), 8},
-                                    {s.fx.data(), 8}, {s.fy.data(), 8}, {s.fz.data(), 8}};
-    share_blocks(columns, owners());
-    s.pair_evaluations = sum(s.pair_evaluations);
-  }
 };
 
 // The particles process `share` computes (all of them in a single process), in index order.
