@@ -54,7 +54,7 @@ run strong 1 $((2 * nper))
 python3 - "$out" "$nper" <<'PY'
 # Cost model per step on P ranks (docs/mpi.md), fitted to the three runs:
 #   implemented (replicated data): T(N, P) = a N + b N / P, where a = replicated per-particle work
-#   plus the allgather of 56 bytes per particle (from the 2-rank run), b = the pair work per particle
+#   plus the allgathers (from the 2-rank run), b = the pair work per particle
 #   (rows, wake, contacts), from the 1-rank runs;
 #   halo exchange (brick decomposition with ghosts, not implemented): T = b N / P + ghost traffic,
 #   ghosts = halo fraction f(brick) = ((l + 2h)^3 - l^3) / l^3 of the brick's particles,

@@ -11,9 +11,10 @@ void Rates::resize(std::size_t n) {
 }
 
 // docs/model.md 7, "exponential": exact solution over dt [s] of dv/dt = beta (u* - v) + a_ext.
-void exponential_step(Particles& p, const Rates& r, double dt, double frame_dx) {
-  const std::size_t n = p.size();
-  for (std::size_t i = 0; i < n; ++i) {
+void exponential_step(Particles& p, const Rates& r, double dt, double frame_dx, const std::vector<std::uint32_t>* only) {
+  const std::size_t n = only ? only->size() : p.size();
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::size_t i = only ? (*only)[k] : k;
     const double b = r.beta[i];
     const double one_minus_e = -std::expm1(-b * dt);  // 1 - exp(-beta dt), exact for small beta dt
     const double lag = one_minus_e / b;               // [s]
@@ -69,10 +70,12 @@ class ExponentialIntegrator final : public ResolvedIntegrator {
     sim.update_neighbours();  // may wrap and reorder the particles: before the start is captured
     sim.capture_step_start();
     const double frame_dx = frame_displacement(sim, t, dt);
-    // Rates from the start-of-step state with u_ac at mid-step (docs/model.md section 7).
-    const Rates& rates = sim.evaluate_rates(t + 0.5 * dt);
+    // Rates from the start-of-step state with u_ac at mid-step (docs/model.md section 7). Under
+    // MPI each process advances its own particles, then the new states are shared.
+    const Rates& rates = sim.evaluate_own_rates(t + 0.5 * dt);
     PhaseTimer timer(sim.mutable_phase_times(), PhaseTimes::integrate);
-    exponential_step(sim.mutable_particles(), rates, dt, frame_dx);
+    exponential_step(sim.mutable_particles(), rates, dt, frame_dx, sim.owned());
+    sim.share_states();
     return 1;
   }
 };

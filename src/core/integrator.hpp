@@ -47,8 +47,10 @@ struct Rates {
 };
 
 // Exact integration over dt with frozen rates ("exponential" scheme); frame_dx [m] is the
-// displacement of the imposed oscillation over the step (zero in dynamic entrainment).
-void exponential_step(Particles& p, const Rates& r, double dt, double frame_dx);
+// displacement of the imposed oscillation over the step (zero in dynamic entrainment). `only`:
+// the particles to advance (null: all).
+void exponential_step(Particles& p, const Rates& r, double dt, double frame_dx,
+                      const std::vector<std::uint32_t>* only = nullptr);
 
 // Velocity Verlet parts: v += h a(x, v) and x += dt v + frame_dx.
 void verlet_kick(Particles& p, const Rates& r, double h);

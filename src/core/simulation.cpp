@@ -52,10 +52,24 @@ void Simulation::evaluate(double t_field) {
   evaluate_rates(t_field);
 }
 
-const Rates& Simulation::evaluate_rates(double t_field) {
+void Simulation::refresh_partition() {
+  const std::size_t n = particles_.size();
+  const bool split = share_ && share_->owners().size() == n;
+  if (!split || partition_key_ == std::pair{counters_.neighbour_builds, counters_.merges}) return;
+  neighbours_.sources(sources_);
+  owned_particles(share_, n, owned_);
+  partition_key_ = {counters_.neighbour_builds, counters_.merges};
+}
+
+const std::vector<std::uint32_t>* Simulation::owned() {
+  if (!share_ || share_->owners().size() != particles_.size()) return nullptr;
+  refresh_partition();
+  return &owned_;
+}
+
+void Simulation::compute_own_rates(double t_field) {
   Particles& p = particles_;
   const std::size_t n = p.size();
-  PhaseTimer timer(times_, PhaseTimes::forces);
   const double u = physics_.field.velocity(t_field);  // u_ac along e_x [m/s]
   const double q = physics_.entrainment.frame_factor();
   slip_x_.resize(n); slip_y_.resize(n); slip_z_.resize(n);
@@ -66,14 +80,11 @@ const Rates& Simulation::evaluate_rates(double t_field) {
     slip_z_[j] = -p.vz[j];
   }
   sums_.reset(n);
-  // Under several processes, each computes its own particles' rates (share_rates brings the rest)
-  // from its own rows, which read the source terms of only some particles.
+  // Under several processes, each computes its own particles' rates from its own rows, which read
+  // the source terms of only some particles.
   const int* owner = share_ && share_->owners().size() == n ? share_->owners().data() : nullptr;
   const int me = share_ ? share_->rank() : 0;
-  if (owner && sources_key_ != std::pair{counters_.neighbour_builds, counters_.merges}) {
-    neighbours_.sources(sources_);
-    sources_key_ = {counters_.neighbour_builds, counters_.merges};
-  }
+  if (owner) refresh_partition();
   const EffectContext ctx{p, neighbours_, box_, physics_.gas, physics_.drag, physics_.field, t_field, u,
                           slip_x_, slip_y_, slip_z_, owner ? &sources_ : nullptr};
   for (const auto& effect : physics_.effects) effect->accumulate(ctx, sums_);
@@ -93,9 +104,29 @@ const Rates& Simulation::evaluate_rates(double t_field) {
     rates_.ay[i] = sums_.fy[i] * inv_mass;
     rates_.az[i] = sums_.fz[i] * inv_mass;
   }
+}
+
+const Rates& Simulation::evaluate_rates(double t_field) {
+  PhaseTimer timer(times_, PhaseTimes::forces);
+  compute_own_rates(t_field);
   if (share_) share_->share_rates(rates_, sums_.pair_evaluations);
   counters_.pair_evaluations += sums_.pair_evaluations;
   return rates_;
+}
+
+const Rates& Simulation::evaluate_own_rates(double t_field) {
+  PhaseTimer timer(times_, PhaseTimes::forces);
+  compute_own_rates(t_field);
+  counters_.pair_evaluations += share_ ? share_->sum(sums_.pair_evaluations) : sums_.pair_evaluations;
+  return rates_;
+}
+
+void Simulation::share_states() {
+  if (!share_ || share_->owners().size() != particles_.size()) return;
+  Particles& p = particles_;
+  const SharedColumn columns[] = {{p.x.data(), 8}, {p.y.data(), 8}, {p.z.data(), 8},
+                                  {p.vx.data(), 8}, {p.vy.data(), 8}, {p.vz.data(), 8}};
+  share_->share_blocks(columns, share_->owners());
 }
 
 void Simulation::step() {

@@ -127,7 +127,8 @@ class Simulation {
   void enable_timing(bool on) { times_.enabled = on; }
   // Velocity of particle i in the laboratory frame [m/s] (adds the imposed oscillation).
   Vec3 lab_velocity(std::size_t i) const;
-  // Rates of the last force evaluation (for diagnostics and tests).
+  // Rates of the last force evaluation (for diagnostics and tests; under MPI with the exponential
+  // scheme only those of this process's particles).
   const Rates& rates() const { return rates_; }
   // Evaluates the rates at the current state with the field at t_field_s, without stepping
   // (brings the neighbour list up to date first).
@@ -145,6 +146,11 @@ class Simulation {
   const std::vector<ContactPair>* contact_candidates() const { return strategy_->contact_candidates(); }
   // Rates at the current state with u_ac at t_field_s (the neighbour list must be current).
   const Rates& evaluate_rates(double t_field_s);
+  // The same for this process's particles only (under MPI; all in one process): an integrator that
+  // advances only them (owned()) then calls share_states.
+  const Rates& evaluate_own_rates(double t_field_s);
+  const std::vector<std::uint32_t>* owned();  // this process's particles; nullptr: all
+  void share_states();  // positions and velocities of every particle from its owner
   PhaseTimes& mutable_phase_times() { return times_; }
   // Shares rates and contacts with other processes (MPI runs); nullptr: a single process.
   void set_work_share(WorkShare* share) { share_ = share; }
@@ -152,6 +158,8 @@ class Simulation {
 
  private:
   void resolve_contacts();
+  void compute_own_rates(double t_field_s);
+  void refresh_partition();  // sources_ and owned_ for the current list
 
   Particles particles_;
   Box box_;
@@ -171,9 +179,10 @@ class Simulation {
   std::vector<double> slip_x_, slip_y_, slip_z_;
   EffectSums sums_;
   Rates rates_;
-  // Under MPI: the particles the own rows read, for the list of (neighbour builds, merges).
-  std::vector<std::uint32_t> sources_;
-  std::pair<std::int64_t, std::int64_t> sources_key_{-1, -1};
+  // Under MPI: the particles the own rows read and this process's particles, for the list of
+  // (neighbour builds, merges).
+  std::vector<std::uint32_t> sources_, owned_;
+  std::pair<std::int64_t, std::int64_t> partition_key_{-1, -1};
   StepStart start_;
 };
 

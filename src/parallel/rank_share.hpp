@@ -1,10 +1,11 @@
 #pragma once
 // Work of a volume run shared among the ranks of a Comm ("replicated data, decomposed work"):
-// every rank holds the whole particle state and integrates it; the rows of the neighbour list
-// (the wake, every other pair effect, the contact candidates), which are nearly all of the cost,
-// are built and evaluated only by the owner of each particle, the rank of the brick of the
-// Domain that holds it at the last list build. Each row is computed exactly as in one process, in
-// the same partner order, so the results do not depend on the rank count; the rates and contact
+// every rank holds the whole particle state; the rows of the neighbour list (the wake, every
+// other pair effect, the contact candidates), which are nearly all of the cost, are built and
+// evaluated only by the owner of each particle, the rank of the brick of the Domain that holds it
+// at the last list build, which also computes its rates (and, where the integrator allows, advances
+// it). Each row is computed exactly as in one process, in the same partner order, so the results
+// do not depend on the rank count; what the owners computed (rates, states, paths) and the contact
 // pairs are then gathered onto every rank (one MPI_Allgatherv each).
 #include "core/neighbours.hpp"
 #include "core/verlet_list.hpp"
