@@ -91,7 +91,8 @@ void AveragedIntegrator::look_up_states(const Particles& p, double period) {
 }
 
 // Every effect on the pairs of `list`, the particles at phase_ with the slips at the field time
-// t_field [s] (u [m/s]); completed with the other ranks' rows (MPI) and counted.
+// t_field [s] (u [m/s]), reading the source terms of `sources` only (null: all); counted. Under
+// MPI only the own rows are evaluated, and only their sums are read.
 void AveragedIntegrator::evaluate_effects(Simulation& sim, const NeighbourList& list,
                                           const std::vector<std::uint32_t>* sources, double t_field, double u,
                                           EffectSums& out) {
