@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <numbers>
 #include <numeric>
 #include <tuple>
@@ -176,23 +178,74 @@ void VerletCellStrategy::build(Particles& p, const Box& box, NeighbourList& list
   built_ = true;
 }
 
+namespace {
+// The rebuild test's parts over some particles. The displacement sums are in fixed point
+// (2^-50 m, truncated), so that their total, and the mean, do not depend on how the particles
+// are split among processes.
+__extension__ typedef __int128 Int128;  // GCC and Clang: sums of up to 2^64 fixed-point values
+struct RebuildParts {
+  Int128 sum[3] = {0, 0, 0};
+  double top1 = 0.0, top2 = 0.0, growth = 0.0, margin_growth = 0.0;
+};
+constexpr double kFixed = 0x1p50;  // fixed-point units per metre
+
+void add_top(double d, double& top1, double& top2) {
+  if (d > top1) { top2 = top1; top1 = d; } else if (d > top2) { top2 = d; }
+}
+
+template <class T>
+std::vector<T> gather_all(const VerletCellStrategy::Gather& gather, const T& mine) {
+  std::vector<char> bytes(sizeof(T));
+  std::memcpy(bytes.data(), &mine, sizeof(T));
+  const std::vector<char> all = gather(bytes);
+  std::vector<T> out(all.size() / sizeof(T));
+  std::memcpy(out.data(), all.data(), out.size() * sizeof(T));
+  return out;
+}
+}  // namespace
+
 bool VerletCellStrategy::needs_rebuild(const Particles& p) const {
   const std::size_t n = p.size();
   if (n == 0) return false;
-  double mx = 0.0, my = 0.0, mz = 0.0;
-  for (std::size_t i = 0; i < n; ++i) { mx += p.x[i] - ref_x_[i]; my += p.y[i] - ref_y_[i]; mz += p.z[i] - ref_z_[i]; }
-  mx /= static_cast<double>(n); my /= static_cast<double>(n); mz /= static_cast<double>(n);
-  double top1 = 0.0, top2 = 0.0, growth = 0.0, margin_growth = 0.0;
+  // Under MPI (with a gather) each process tests its own particles; the parts combine exactly.
+  const bool split = gather_ && owner_.size() == n;
+  auto mine = [&](std::size_t i) { return !split || owner_[i] == rank_; };
+  RebuildParts part;
   for (std::size_t i = 0; i < n; ++i) {
+    if (!mine(i)) continue;
+    part.sum[0] += static_cast<std::int64_t>((p.x[i] - ref_x_[i]) * kFixed);
+    part.sum[1] += static_cast<std::int64_t>((p.y[i] - ref_y_[i]) * kFixed);
+    part.sum[2] += static_cast<std::int64_t>((p.z[i] - ref_z_[i]) * kFixed);
+  }
+  Int128 total[3] = {part.sum[0], part.sum[1], part.sum[2]};
+  if (split) {
+    total[0] = total[1] = total[2] = 0;
+    for (const RebuildParts& r : gather_all(gather_, part))
+      for (int k = 0; k < 3; ++k) total[k] += r.sum[k];
+  }
+  const double mx = static_cast<double>(total[0]) / kFixed / static_cast<double>(n);
+  const double my = static_cast<double>(total[1]) / kFixed / static_cast<double>(n);
+  const double mz = static_cast<double>(total[2]) / kFixed / static_cast<double>(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!mine(i)) continue;
     const double dx = p.x[i] - ref_x_[i] - mx, dy = p.y[i] - ref_y_[i] - my, dz = p.z[i] - ref_z_[i] - mz;
-    const double d = std::sqrt(dx * dx + dy * dy + dz * dz);
-    if (d > top1) { top2 = top1; top1 = d; } else if (d > top2) { top2 = d; }
-    growth = std::max(growth, p.radius[i] - ref_r_[i]);
+    add_top(std::sqrt(dx * dx + dy * dy + dz * dz), part.top1, part.top2);
+    part.growth = std::max(part.growth, p.radius[i] - ref_r_[i]);
     if (bounds_ && built_margin_m_ > 0.0 && p.radius[i] != ref_r_[i]) {
       // A merged particle oscillates with its new size: its pairs' margins may have grown.
       const auto [e0, h0] = bounds_(ref_r_[i], p.density[i]);
       const auto [e1, h1] = bounds_(p.radius[i], p.density[i]);
-      margin_growth = std::max({margin_growth, e1 - e0, h1 - h0});
+      part.margin_growth = std::max({part.margin_growth, e1 - e0, h1 - h0});
+    }
+  }
+  double top1 = part.top1, top2 = part.top2, growth = part.growth, margin_growth = part.margin_growth;
+  if (split) {  // maxima combine exactly
+    top1 = top2 = growth = margin_growth = 0.0;
+    for (const RebuildParts& r : gather_all(gather_, part)) {
+      add_top(r.top1, top1, top2);
+      add_top(r.top2, top1, top2);
+      growth = std::max(growth, r.growth);
+      margin_growth = std::max(margin_growth, r.margin_growth);
     }
   }
   // Any pair's separation changed by at most top1 + top2; contact distances grew by at most
@@ -247,9 +300,10 @@ void VerletCellStrategy::load(std::istream& in) {
   read_vector(in, contacts_);
 }
 
-void VerletCellStrategy::set_partition(int rank, std::function<int(const Vec3&)> rank_of) {
+void VerletCellStrategy::set_partition(int rank, std::function<int(const Vec3&)> rank_of, Gather gather) {
   rank_ = rank;
   rank_of_ = std::move(rank_of);
+  gather_ = std::move(gather);
 }
 
 void VerletCellStrategy::localize(NeighbourList& list) {

@@ -41,7 +41,10 @@ class VerletCellStrategy final : public NeighbourStrategy {
 
   // Several processes (src/parallel): this one builds the rows and contact candidates of the
   // particles it owns, rank_of(wrapped position at the build) == rank; the others' rows stay empty.
-  void set_partition(int rank, std::function<int(const Vec3&)> rank_of);
+  // With `gather` (every process's bytes, concatenated in rank order), the rebuild test is split
+  // among the processes too.
+  using Gather = std::function<std::vector<char>(const std::vector<char>&)>;
+  void set_partition(int rank, std::function<int(const Vec3&)> rank_of, Gather gather = {});
   bool partitioned() const { return static_cast<bool>(rank_of_); }
   int rank() const { return rank_; }
   // Owner rank of each particle since the last build (empty when not partitioned).
@@ -65,6 +68,7 @@ class VerletCellStrategy final : public NeighbourStrategy {
   std::vector<double> bound_e_, bound_h_;      // the bounds per particle at the build [m] (scratch)
   int rank_ = 0;
   std::function<int(const Vec3&)> rank_of_;
+  Gather gather_;
   std::vector<int> owner_;
   // Build scratch, kept so that rebuilds do not allocate.
   std::vector<NeighbourList> blocks_;

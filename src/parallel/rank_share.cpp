@@ -16,7 +16,12 @@ void sort_unique(std::vector<ContactPair>& pairs) {
 
 RankShare::RankShare(Comm& comm, const Domain& domain, VerletCellStrategy& strategy)
     : comm_(comm), domain_(domain), strategy_(strategy) {
-  strategy_.set_partition(comm_.rank(), [d = domain_](const Vec3& p) { return d.rank_of(p); });
+  strategy_.set_partition(
+      comm_.rank(), [d = domain_](const Vec3& p) { return d.rank_of(p); },
+      [&c = comm_](const std::vector<char>& mine) {
+        std::vector<std::size_t> counts;
+        return c.allgather(mine, counts);
+      });
 }
 
 void RankShare::share_blocks(std::span<const SharedColumn> columns, const std::vector<int>& owner) {
