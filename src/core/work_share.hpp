@@ -14,7 +14,8 @@
 
 namespace sonodem {
 
-// A per-particle (or per-member) array seen as blocks of `bytes`: block b starts at data + b bytes.
+// A per-particle (or per-member) array seen as blocks of `bytes` each: block b starts at
+// data + b * bytes.
 struct SharedColumn {
   void* data;
   std::size_t bytes;
