@@ -34,7 +34,7 @@ void AveragedIntegrator::select_close_pairs(Simulation& sim) {
   const Particles& p = sim.particles();
   const std::size_t n = p.size();
   close_.select(p, sim.neighbour_list(), amplitude_, params_.phase_points, params_.close_pairs);
-  if (WorkShare* share = sim.work_share(); share && share->owners().size() == n) {
+  if (WorkShare* share = sim.work_share(); owners_of(share, n)) {
     // The members of the other ranks' rows (MPI). Closeness is symmetric, so the owner of each
     // particle knows from its own row whether it is a member: one byte per particle is shared.
     std::vector<char> flags(n, 0);

@@ -150,12 +150,12 @@ void AveragedIntegrator::evaluate_phases(Simulation& sim, int periods, bool on_p
       }
     };
     // Under MPI only the particles the own rows read (the others' phase values are not used).
-    if (owner_) {
-      for (const std::uint32_t i : list_sources_) place(i);
+    if (list_sources_) {
+      for (const std::uint32_t i : *list_sources_) place(i);
     } else {
       for (std::size_t i = 0; i < n; ++i) place(i);
     }
-    evaluate_effects(sim, sim.neighbour_list(), owner_ ? &list_sources_ : nullptr, t0 + tq, u, sums);
+    evaluate_effects(sim, sim.neighbour_list(), list_sources_, t0 + tq, u, sums);
     if (close_.any()) evaluate_close(sim, q, periods, on_predicted_path, sums);
     for (const std::uint32_t i : owned_) {  // the others' slots still hold their paths
       float* r = &per_phase_[(i * nq + q) * kPerPhase];

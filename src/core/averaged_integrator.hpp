@@ -145,10 +145,11 @@ class AveragedIntegrator final : public Integrator {
   const int* owner_ = nullptr;           // owner of each particle; null: all are this process's
   int rank_ = 0;
   std::vector<int> member_owner_;        // owner of each close-pair member
-  std::vector<std::uint32_t> list_sources_, close_sources_;  // what the own rows and the close pairs read
+  const std::vector<std::uint32_t>* list_sources_ = nullptr;  // what the own rows read (null: all)
+  std::vector<std::uint32_t> close_sources_;                  // what the close pairs read
   std::uint64_t own_evaluations_ = 0;    // pair evaluations of this step on this process
   bool mine(std::size_t i) const { return !owner_ || owner_[i] == rank_; }
-  void find_owned(const Simulation& sim);
+  void find_owned(Simulation& sim);
   // After an integration pass: the owners' paths (and, when `commit`, end states) on every process.
   void share_owned(Simulation& sim, bool commit, bool paths);
   Particles phase_;                      // the particles at one phase point

@@ -8,15 +8,15 @@
 
 namespace sonodem {
 
-void AveragedIntegrator::find_owned(const Simulation& sim) {
+void AveragedIntegrator::find_owned(Simulation& sim) {
   const WorkShare* share = sim.work_share();
   const std::size_t n = sim.particles().size();
   owned_particles(share, n, owned_);
-  owner_ = share && share->owners().size() == n ? share->owners().data() : nullptr;
+  owner_ = owners_of(share, n);
   rank_ = share ? share->rank() : 0;
   member_owner_.clear();
   for (const std::uint32_t i : close_.members()) member_owner_.push_back(owner_ ? owner_[i] : rank_);
-  if (owner_) sim.neighbour_list().sources(list_sources_);
+  list_sources_ = sim.own_rows_sources();
   if (close_.any()) close_.list().sources(close_sources_);
 }
 

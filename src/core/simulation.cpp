@@ -53,18 +53,22 @@ void Simulation::evaluate(double t_field) {
 }
 
 void Simulation::refresh_partition() {
-  const std::size_t n = particles_.size();
-  const bool split = share_ && share_->owners().size() == n;
-  if (!split || partition_key_ == std::pair{counters_.neighbour_builds, counters_.merges}) return;
+  if (partition_key_ == std::pair{counters_.neighbour_builds, counters_.merges}) return;
   neighbours_.sources(sources_);
-  owned_particles(share_, n, owned_);
+  owned_particles(share_, particles_.size(), owned_);
   partition_key_ = {counters_.neighbour_builds, counters_.merges};
 }
 
 const std::vector<std::uint32_t>* Simulation::owned() {
-  if (!share_ || share_->owners().size() != particles_.size()) return nullptr;
+  if (!owners_of(share_, particles_.size())) return nullptr;
   refresh_partition();
   return &owned_;
+}
+
+const std::vector<std::uint32_t>* Simulation::own_rows_sources() {
+  if (!owners_of(share_, particles_.size())) return nullptr;
+  refresh_partition();
+  return &sources_;
 }
 
 void Simulation::compute_own_rates(double t_field) {
@@ -82,11 +86,10 @@ void Simulation::compute_own_rates(double t_field) {
   sums_.reset(n);
   // Under several processes, each computes its own particles' rates from its own rows, which read
   // the source terms of only some particles.
-  const int* owner = share_ && share_->owners().size() == n ? share_->owners().data() : nullptr;
+  const int* owner = owners_of(share_, n);
   const int me = share_ ? share_->rank() : 0;
-  if (owner) refresh_partition();
   const EffectContext ctx{p, neighbours_, box_, physics_.gas, physics_.drag, physics_.field, t_field, u,
-                          slip_x_, slip_y_, slip_z_, owner ? &sources_ : nullptr};
+                          slip_x_, slip_y_, slip_z_, own_rows_sources()};
   for (const auto& effect : physics_.effects) effect->accumulate(ctx, sums_);
 
   rates_.resize(n);
@@ -122,7 +125,7 @@ const Rates& Simulation::evaluate_own_rates(double t_field) {
 }
 
 void Simulation::share_states() {
-  if (!share_ || share_->owners().size() != particles_.size()) return;
+  if (!owners_of(share_, particles_.size())) return;
   Particles& p = particles_;
   const SharedColumn columns[] = {{p.x.data(), 8}, {p.y.data(), 8}, {p.z.data(), 8},
                                   {p.vx.data(), 8}, {p.vy.data(), 8}, {p.vz.data(), 8}};

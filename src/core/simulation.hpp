@@ -150,6 +150,8 @@ class Simulation {
   // advances only them (owned()) then calls share_states.
   const Rates& evaluate_own_rates(double t_field_s);
   const std::vector<std::uint32_t>* owned();  // this process's particles; nullptr: all
+  // The particles this process's rows of the list read (EffectContext::sources); nullptr: all.
+  const std::vector<std::uint32_t>* own_rows_sources();
   void share_states();  // positions and velocities of every particle from its owner
   PhaseTimes& mutable_phase_times() { return times_; }
   // Shares rates and contacts with other processes (MPI runs); nullptr: a single process.

@@ -48,12 +48,18 @@ class WorkShare {
   }
 };
 
+// The owner of each of the n particles, when `share` divides them among processes (its owners
+// are those of the current list); nullptr in a single process.
+inline const int* owners_of(const WorkShare* share, std::size_t n) {
+  return share && share->owners().size() == n ? share->owners().data() : nullptr;
+}
+
 // The particles process `share` computes (all of them in a single process), in index order.
 inline void owned_particles(const WorkShare* share, std::size_t n, std::vector<std::uint32_t>& out) {
   out.clear();
-  const bool split = share && share->owners().size() == n;
+  const int* owner = owners_of(share, n);
   for (std::size_t i = 0; i < n; ++i)
-    if (!split || share->owners()[i] == share->rank()) out.push_back(static_cast<std::uint32_t>(i));
+    if (!owner || owner[i] == share->rank()) out.push_back(static_cast<std::uint32_t>(i));
 }
 
 }  // namespace sonodem
