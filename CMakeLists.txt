@@ -89,7 +89,9 @@ add_library(sonodem_core
   src/streaming/periodic_streaming.cpp
   src/streaming/streaming_table.cpp
   src/cases/ensemble.cpp
+  src/parallel/comm.cpp
   src/parallel/domain.cpp
+  src/parallel/rank_checkpoint.cpp
   src/parallel/rank_share.cpp
 )
 if(SONODEM_MPI)

@@ -14,6 +14,7 @@
 #include "io/progress.hpp"
 #include "io/run_info.hpp"
 #include "io/volume_outputs.hpp"
+#include "parallel/rank_checkpoint.hpp"
 #include "parallel/rank_share.hpp"
 
 namespace sonodem {
@@ -118,19 +119,12 @@ void VolumeRun::step() {
   }
 }
 
-// Collective on several ranks: rank 0 writes one file with the whole state, as one process would.
+// Collective on several ranks: they write one file with the whole state together, the file one
+// process would write.
 void VolumeRun::checkpoint() {
   const fs::path file = dir_ / "checkpoint.bin";
   if (!share_) return write_checkpoint(file, sim_, strategy(), *outputs_, fnv1a_hash(case_text_));
-  GatheredLists full = gather_lists(*comm_, sim_.neighbour_list(), strategy());
-  if (comm_->root()) {
-    std::swap(full.list, sim_.mutable_neighbour_list());
-    std::swap(full.contacts, strategy().mutable_contacts());
-    write_checkpoint(file, sim_, strategy(), *outputs_, fnv1a_hash(case_text_));
-    std::swap(full.list, sim_.mutable_neighbour_list());
-    std::swap(full.contacts, strategy().mutable_contacts());
-  }
-  comm_->barrier();  // the file is complete before any rank goes on (or exits)
+  write_rank_checkpoint(file, sim_, strategy(), *outputs_, fnv1a_hash(case_text_), *comm_);
 }
 
 void VolumeRun::write_info(const std::string& status) {

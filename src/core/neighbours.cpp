@@ -164,6 +164,17 @@ void NeighbourList::save(std::ostream& out) const {
   write_vector(out, word_);
 }
 
+void NeighbourList::save_head(std::ostream& out, const std::vector<std::uint32_t>& start) const {
+  write_value(out, edge_);
+  write_value(out, static_cast<std::int32_t>(bits_));
+  write_vector(out, start);
+  write_value(out, static_cast<std::uint64_t>(start.back()) + kPadding);  // the length of word_
+}
+
+void NeighbourList::save_padding(std::ostream& out) const {
+  for (std::uint32_t k = 0; k < kPadding; ++k) write_value(out, encode(0, 0, 0, 0));  // as finish()
+}
+
 void NeighbourList::load(std::istream& in) {
   double edge = 0.0;
   std::int32_t bits = 0;

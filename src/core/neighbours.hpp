@@ -103,6 +103,12 @@ class NeighbourList {
 
   void save(std::ostream& out) const;
   void load(std::istream& in);
+  // save() of a finished list in three parts, for writers that place the entries of each rank's
+  // rows themselves (src/parallel/rank_checkpoint.cpp): save_head with the row starts of the whole
+  // list, then the entries of its rows in row order (4 bytes each), then save_padding.
+  void save_head(std::ostream& out, const std::vector<std::uint32_t>& start) const;
+  void save_padding(std::ostream& out) const;
+  const std::uint32_t* words() const { return word_.data(); }
   friend bool operator==(const NeighbourList&, const NeighbourList&) = default;
 
  private:

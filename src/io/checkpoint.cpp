@@ -1,6 +1,5 @@
 #include "io/checkpoint.hpp"
 
-#include <fcntl.h>
 #include <fmt/format.h>
 #include <unistd.h>
 #include <zlib.h>
@@ -11,6 +10,7 @@
 #include <sstream>
 
 #include "core/serialize.hpp"
+#include "parallel/comm.hpp"
 
 namespace sonodem {
 
@@ -24,16 +24,6 @@ constexpr char kMagic[12] = {'S', 'O', 'N', 'O', 'D', 'E', 'M', '-', 'C', 'K', '
 constexpr std::uint32_t kByteOrder = 0x01020304u;
 constexpr std::size_t kHeaderSize = 40, kTrailerSize = 4;
 
-std::uint32_t crc32_of(const char* data, std::size_t n) {
-  uLong crc = ::crc32(0L, Z_NULL, 0);
-  while (n > 0) {  // zlib takes uInt lengths
-    const auto chunk = static_cast<uInt>(std::min<std::size_t>(n, 1u << 30));
-    crc = ::crc32(crc, reinterpret_cast<const Bytef*>(data), chunk);
-    data += chunk;
-    n -= chunk;
-  }
-  return static_cast<std::uint32_t>(crc);
-}
 
 template <class T>
 T load_at(const std::string& bytes, std::size_t offset) {
@@ -54,27 +44,25 @@ void load_particles(std::istream& in, Particles& p) {
   if (p.id.size() != p.x.size()) throw std::runtime_error("particle arrays of different lengths");
 }
 
-[[noreturn]] void write_failed(const fs::path& tmp, int fd, const char* what, int err) {
-  if (fd >= 0) ::close(fd);
-  ::unlink(tmp.c_str());  // the previous checkpoint stays; no partial file is left beside it
-  throw std::runtime_error(fmt::format("cannot write checkpoint '{}' ({}): {}; the previous checkpoint is kept",
-                                       tmp.string(), what, std::strerror(err)));
-}
-
 void write_file_atomically(const fs::path& file, const std::string& bytes) {
   const fs::path tmp = file.string() + ".tmp";
-  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  if (fd < 0) write_failed(tmp, -1, "open", errno);
-  std::size_t done = 0;
-  while (done < bytes.size()) {
-    const ssize_t w = ::write(fd, bytes.data() + done, bytes.size() - done);
-    if (w < 0 && errno == EINTR) continue;
-    if (w <= 0) write_failed(tmp, fd, "write", w < 0 ? errno : ENOSPC);
-    done += static_cast<std::size_t>(w);
-  }
-  if (::fsync(fd) != 0) write_failed(tmp, fd, "fsync", errno);
-  if (::close(fd) != 0) write_failed(tmp, -1, "close", errno);
-  if (::rename(tmp.c_str(), file.c_str()) != 0) write_failed(tmp, -1, "rename", errno);  // atomic on POSIX
+  std::string failure = write_file_posix(tmp.string(), {FilePiece{0, bytes.data(), bytes.size()}});
+  if (failure.empty() && ::rename(tmp.c_str(), file.c_str()) != 0)  // atomic on POSIX
+    failure = std::string("rename: ") + std::strerror(errno);
+  if (failure.empty()) return;
+  ::unlink(tmp.c_str());  // the previous checkpoint stays; no partial file is left beside it
+  throw std::runtime_error(checkpoint_write_error(tmp, failure));
+}
+
+std::string header_bytes(std::uint64_t payload_bytes, std::uint64_t case_hash) {
+  std::ostringstream out(std::ios::binary);
+  out.write(kMagic, sizeof kMagic);
+  write_value(out, kCheckpointVersion);
+  write_value(out, kByteOrder);
+  write_value(out, std::uint32_t{0});
+  write_value(out, payload_bytes);
+  write_value(out, case_hash);
+  return out.str();
 }
 
 // The whole file, checked: size, magic, version, byte order, CRC and case. Returns the payload.
@@ -102,7 +90,7 @@ std::string verified_payload(const fs::path& file, std::uint64_t case_hash) {
     throw CheckpointError(fmt::format("checkpoint '{}' is truncated or damaged: {} bytes, the header says {}", name,
                                       bytes.size(), payload + kHeaderSize + kTrailerSize));
   const std::size_t body = kHeaderSize + payload;
-  const std::uint32_t stored = load_at<std::uint32_t>(bytes, body), actual = crc32_of(bytes.data(), body);
+  const std::uint32_t stored = load_at<std::uint32_t>(bytes, body), actual = checkpoint_crc(bytes.data(), body);
   if (stored != actual)
     throw CheckpointError(fmt::format("checkpoint '{}' is corrupted: CRC-32 {:08x}, stored {:08x}", name, actual, stored));
   if (load_at<std::uint64_t>(bytes, 32) != case_hash)
@@ -110,6 +98,27 @@ std::string verified_payload(const fs::path& file, std::uint64_t case_hash) {
   return bytes.substr(kHeaderSize, payload);
 }
 }  // namespace
+
+std::uint32_t checkpoint_crc(const char* data, std::size_t n) {
+  uLong crc = ::crc32(0L, Z_NULL, 0);
+  while (n > 0) {  // zlib takes uInt lengths
+    const auto chunk = static_cast<uInt>(std::min<std::size_t>(n, 1u << 30));
+    crc = ::crc32(crc, reinterpret_cast<const Bytef*>(data), chunk);
+    data += chunk;
+    n -= chunk;
+  }
+  return static_cast<std::uint32_t>(crc);
+}
+
+std::uint32_t checkpoint_crc_combine(std::uint32_t a, std::uint32_t b, std::uint64_t b_bytes) {
+  return static_cast<std::uint32_t>(::crc32_combine64(a, b, static_cast<z_off64_t>(b_bytes)));
+}
+
+std::string checkpoint_write_error(const fs::path& tmp, const std::string& failure) {
+  const auto colon = failure.find(": ");
+  const std::string what = failure.substr(0, colon), why = colon == std::string::npos ? "" : failure.substr(colon + 2);
+  return fmt::format("cannot write checkpoint '{}' ({}): {}; the previous checkpoint is kept", tmp.string(), what, why);
+}
 
 std::uint64_t fnv1a_hash(std::string_view text) {
   std::uint64_t h = 1469598103934665603ull;
@@ -127,18 +136,26 @@ void write_checkpoint(const fs::path& file, const Simulation& sim, const VerletC
   outputs.save(body);
   sim.integrator().save(body, sim);  // the integrator's own block, last (empty for the resolved schemes)
   const std::string payload = body.str();
-  std::ostringstream out(std::ios::binary);
-  out.write(kMagic, sizeof kMagic);
-  write_value(out, kCheckpointVersion);
-  write_value(out, kByteOrder);
-  write_value(out, std::uint32_t{0});
-  write_value(out, static_cast<std::uint64_t>(payload.size()));
-  write_value(out, case_hash);
-  out << payload;
-  std::string bytes = out.str();
-  const std::uint32_t crc = crc32_of(bytes.data(), bytes.size());
+  std::string bytes = header_bytes(payload.size(), case_hash) + payload;
+  const std::uint32_t crc = checkpoint_crc(bytes.data(), bytes.size());
   bytes.append(reinterpret_cast<const char*>(&crc), sizeof crc);
   write_file_atomically(file, bytes);
+}
+
+CheckpointFrame checkpoint_frame(const Simulation& sim, const std::vector<std::uint32_t>& start,
+                                 const VerletCellStrategy& strategy, VolumeOutputs& outputs, std::uint64_t case_hash) {
+  std::ostringstream head(std::ios::binary), tail(std::ios::binary);
+  write_value(head, sim.counters());  // as write_checkpoint
+  save_particles(head, sim.particles());
+  sim.neighbour_list().save_head(head, start);
+  sim.neighbour_list().save_padding(tail);
+  strategy.save(tail);
+  outputs.save(tail);
+  sim.integrator().save(tail, sim);
+  CheckpointFrame frame{head.str(), tail.str()};
+  const std::uint64_t payload = frame.head.size() + 4 * std::uint64_t{start.back()} + frame.tail.size();
+  frame.head.insert(0, header_bytes(payload, case_hash));
+  return frame;
 }
 
 void read_checkpoint(const fs::path& file, Simulation& sim, VerletCellStrategy& strategy, VolumeOutputs& outputs,

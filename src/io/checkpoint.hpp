@@ -6,7 +6,9 @@
 // file, fsync, rename), so that a kill at any moment leaves the previous checkpoint intact.
 #include <cstdint>
 #include <filesystem>
+#include <string>
 #include <string_view>
+#include <vector>
 
 #include "core/simulation.hpp"
 #include "core/verlet_list.hpp"
@@ -36,6 +38,23 @@ void write_checkpoint(const std::filesystem::path& file, const Simulation& sim, 
 // the run directory is changed, on a damaged, foreign or mismatched file.
 void read_checkpoint(const std::filesystem::path& file, Simulation& sim, VerletCellStrategy& strategy,
                      VolumeOutputs& outputs, std::uint64_t case_hash);
+
+// The file of write_checkpoint in parts, for writers that place the neighbour list's entries
+// themselves (the ranks of an MPI run, src/parallel/rank_checkpoint.cpp): `head` (the file header
+// and the payload up to the entries, for `start`, the row starts of the whole list), then
+// 4 start.back() bytes of entries, then `tail` (the rest of the payload), then the CRC-32 of all of
+// it (checkpoint_crc, combined over the parts with checkpoint_crc_combine).
+struct CheckpointFrame {
+  std::string head, tail;
+};
+CheckpointFrame checkpoint_frame(const Simulation& sim, const std::vector<std::uint32_t>& start,
+                                 const VerletCellStrategy& strategy, VolumeOutputs& outputs, std::uint64_t case_hash);
+std::uint32_t checkpoint_crc(const char* data, std::size_t n);
+// The CRC-32 of A followed by B from those of A and B (B's length in bytes).
+std::uint32_t checkpoint_crc_combine(std::uint32_t a, std::uint32_t b, std::uint64_t b_bytes);
+// "cannot write checkpoint 'FILE' (WHAT): ...; the previous checkpoint is kept" for a failure
+// ("write: No space left on device") while writing the temporary file `tmp`.
+std::string checkpoint_write_error(const std::filesystem::path& tmp, const std::string& failure);
 
 // A hash of the simulation state (positions, velocities, radii, densities, ids, counters):
 // equal hashes mean bit-identical states.

@@ -10,6 +10,17 @@
 
 namespace sonodem {
 
+// A part of a file that one rank writes (Comm::write_file).
+struct FilePiece {
+  std::uint64_t offset = 0;  // [bytes] from the start of the file
+  const char* data = nullptr;
+  std::uint64_t bytes = 0;
+};
+
+// One process's write_file: creates or truncates `path`, writes the pieces with pwrite, fsyncs.
+// Returns "" or what failed first ("write: No space left on device"); the file is then incomplete.
+std::string write_file_posix(const std::string& path, const std::vector<FilePiece>& pieces);
+
 class Comm {
  public:
   virtual ~Comm() = default;
@@ -29,6 +40,10 @@ class Comm {
   virtual double min(double v) = 0;
   virtual void max(int* v, int n) = 0;  // element by element, in place
   virtual void broadcast(std::string& text) = 0;  // rank 0's text on every rank
+  // One new file at `path` (created or truncated) of `size` bytes, in which every rank writes its own
+  // pieces (MPI-IO), flushed to disk. Returns "" on every rank, or on every rank the first failure
+  // ("write: No space left on device", from the lowest failing rank); the file is then incomplete.
+  virtual std::string write_file(const std::string& path, std::uint64_t size, const std::vector<FilePiece>& pieces) = 0;
   virtual void barrier() = 0;
   // The ranks with the same color, as a communicator of their own (MPI_Comm_split), ranked as here.
   virtual std::unique_ptr<Comm> split(int color) = 0;
@@ -58,6 +73,9 @@ class SerialComm final : public Comm {
   double min(double v) override { return v; }
   void max(int*, int) override {}
   void broadcast(std::string&) override {}
+  std::string write_file(const std::string& path, std::uint64_t, const std::vector<FilePiece>& pieces) override {
+    return write_file_posix(path, pieces);
+  }
   void barrier() override {}
   std::unique_ptr<Comm> split(int) override { return std::make_unique<SerialComm>(); }
 };

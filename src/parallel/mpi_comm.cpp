@@ -1,5 +1,6 @@
 #include "parallel/mpi_comm.hpp"
 
+#include <algorithm>
 #include <numeric>
 #include <stdexcept>
 
@@ -108,6 +109,61 @@ void MpiComm::broadcast(std::string& text) {
   MPI_Bcast(&n, 1, MPI_UINT64_T, 0, comm_);
   text.resize(n);
   MPI_Bcast(text.data(), static_cast<int>(n), MPI_CHAR, 0, comm_);
+}
+
+namespace {
+std::string mpi_failure(const char* what, int code) {
+  char text[MPI_MAX_ERROR_STRING];
+  int n = 0;
+  MPI_Error_string(code, text, &n);
+  return std::string(what) + ": " + std::string(text, static_cast<std::size_t>(n));
+}
+
+// This rank's pieces, in chunks of at most 1 GiB (MPI counts are ints). Returns "" or the failure.
+std::string write_pieces(MPI_File fh, const std::vector<FilePiece>& pieces) {
+  constexpr std::uint64_t kChunk = std::uint64_t{1} << 30;
+  for (const FilePiece& piece : pieces)
+    for (std::uint64_t done = 0; done < piece.bytes;) {
+      const auto n = static_cast<int>(std::min(kChunk, piece.bytes - done));
+      MPI_Status status;
+      const int rc = MPI_File_write_at(fh, static_cast<MPI_Offset>(piece.offset + done),
+                                       const_cast<char*>(piece.data + done), n, MPI_BYTE, &status);
+      if (rc != MPI_SUCCESS) return mpi_failure("write", rc);
+      int written = 0;
+      MPI_Get_count(&status, MPI_BYTE, &written);
+      if (written != n) return "write: " + std::to_string(written) + " of " + std::to_string(n) + " bytes written";
+      done += static_cast<std::uint64_t>(n);
+    }
+  return {};
+}
+}  // namespace
+
+// Collective (MPI-IO; file errors return codes by default): open, size, each rank's pieces, sync.
+std::string MpiComm::write_file(const std::string& path, std::uint64_t file_bytes, const std::vector<FilePiece>& pieces) {
+  MPI_File fh = MPI_FILE_NULL;
+  std::string error;
+  int rc = MPI_File_open(comm_, path.c_str(), MPI_MODE_WRONLY | MPI_MODE_CREATE, MPI_INFO_NULL, &fh);
+  if (rc != MPI_SUCCESS) {
+    error = mpi_failure("open", rc);
+  } else {
+    rc = MPI_File_set_size(fh, static_cast<MPI_Offset>(file_bytes));  // truncates an older file of that name
+    if (rc != MPI_SUCCESS) error = mpi_failure("set size", rc);
+    if (error.empty()) error = write_pieces(fh, pieces);
+    rc = MPI_File_sync(fh);  // collective: every rank reaches it, whatever failed before
+    if (rc != MPI_SUCCESS && error.empty()) error = mpi_failure("sync", rc);
+    rc = MPI_File_close(&fh);
+    if (rc != MPI_SUCCESS && error.empty()) error = mpi_failure("close", rc);
+  }
+  // Every rank reports the failure of the lowest failing rank.
+  const int ranks = size(), mine = error.empty() ? ranks : rank();
+  int first = 0;
+  MPI_Allreduce(&mine, &first, 1, MPI_INT, MPI_MIN, comm_);
+  if (first == ranks) return {};
+  std::uint64_t n = error.size();
+  MPI_Bcast(&n, 1, MPI_UINT64_T, first, comm_);
+  error.resize(n);
+  MPI_Bcast(error.data(), static_cast<int>(n), MPI_CHAR, first, comm_);
+  return error;
 }
 
 void MpiComm::barrier() { MPI_Barrier(comm_); }

@@ -22,6 +22,7 @@ class MpiComm final : public Comm {
   double min(double v) override;
   void max(int* v, int n) override;
   void broadcast(std::string& text) override;
+  std::string write_file(const std::string& path, std::uint64_t size, const std::vector<FilePiece>& pieces) override;
   void barrier() override;
   std::unique_ptr<Comm> split(int color) override;  // owns the new communicator
   ~MpiComm() override;

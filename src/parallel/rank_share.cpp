@@ -27,20 +27,13 @@ RankShare::RankShare(Comm& comm, const Domain& domain, VerletCellStrategy& strat
 void RankShare::share_blocks(std::span<const SharedColumn> columns, const std::vector<int>& owner) {
   if (comm_.size() == 1) return;
   const int me = comm_.rank();
-  const std::size_t n = owner.size(), ranks = static_cast<std::size_t>(comm_.size());
+  const std::size_t ranks = static_cast<std::size_t>(comm_.size());
   // The owners' index ranges (particles are sorted by cell, so a brick's particles come in long
   // runs), and every rank's block count: every rank knows every owner, so the sizes need no
   // exchange.
-  runs_.clear();
+  owner_runs(owner, runs_);
   std::vector<std::size_t> owned(ranks, 0);
-  for (std::size_t i = 0; i < n;) {
-    const int r = owner[i];
-    std::size_t end = i + 1;
-    while (end < n && owner[end] == r) ++end;
-    runs_.push_back({i, end, r});
-    owned[static_cast<std::size_t>(r)] += end - i;
-    i = end;
-  }
+  for (const OwnerRun& run : runs_) owned[static_cast<std::size_t>(run.rank)] += run.end - run.begin;
   // Each rank's part: column by column, its blocks in increasing index order.
   std::size_t row = 0;  // bytes per block, all columns
   for (const SharedColumn& c : columns) row += c.bytes;
@@ -54,7 +47,7 @@ void RankShare::share_blocks(std::span<const SharedColumn> columns, const std::v
   if (send_.size() < mine) send_.resize(mine);  // grows only: no zeroing from call to call
   char* out = send_.data();
   for (const SharedColumn& c : columns)
-    for (const Run& run : runs_)
+    for (const OwnerRun& run : runs_)
       if (run.rank == me) {
         const std::size_t bytes = (run.end - run.begin) * c.bytes;
         std::memcpy(out, static_cast<const char*>(c.data) + run.begin * c.bytes, bytes);
@@ -62,7 +55,7 @@ void RankShare::share_blocks(std::span<const SharedColumn> columns, const std::v
       }
   comm_.allgather_known(send_.data(), mine, counts, recv_);
   std::vector<std::size_t> taken(ranks, 0);  // blocks of each rank's part read so far
-  for (const Run& run : runs_) {
+  for (const OwnerRun& run : runs_) {
     const auto r = static_cast<std::size_t>(run.rank);
     if (run.rank != me) {
       std::size_t column_start = start[r];
@@ -87,47 +80,25 @@ void RankShare::share_pairs(std::vector<ContactPair>& pairs) {
   sort_unique(pairs);
 }
 
-GatheredLists gather_lists(Comm& comm, const NeighbourList& local, const VerletCellStrategy& strategy) {
-  GatheredLists out;
-  const std::vector<int>& owner = strategy.owners();
-  const int me = comm.rank();
-  std::vector<char> rows;
-  for (std::size_t i = 0; i < local.particles(); ++i) {
-    if (owner[i] != me) continue;
-    pack(rows, local.end(i) - local.begin(i));
-    for (std::uint32_t k = local.begin(i); k < local.end(i); ++k) {
-      pack(rows, local.partner(k));
-      pack(rows, local.image(k));
-    }
-  }
-  std::vector<char> pairs;
-  for (const ContactPair& c : strategy.contacts_list()) pack(pairs, c);
-  std::vector<std::size_t> row_counts, pair_counts;
-  const std::vector<char> all_rows = comm.gather(rows, row_counts);
-  const std::vector<char> all_pairs = comm.gather(pairs, pair_counts);
-  if (!comm.root()) return out;
-  std::vector<const char*> cursor(row_counts.size());
-  const char* base = all_rows.data();
-  for (std::size_t k = 0; k < row_counts.size(); ++k) {
-    cursor[k] = base;
-    base += row_counts[k];
-  }
-  out.list.clear(local.edge());
-  for (std::size_t i = 0; i < local.particles(); ++i) {
-    const char*& c = cursor[static_cast<std::size_t>(owner[i])];
-    const auto m = unpack<std::uint32_t>(c);
-    for (std::uint32_t k = 0; k < m; ++k) {
-      const auto j = unpack<std::uint32_t>(c);
-      const auto im = unpack<std::array<int, 3>>(c);
-      out.list.add(j, im[0], im[1], im[2]);
-    }
-    out.list.close_row();
-  }
-  out.list.finish();
-  out.contacts.resize(all_pairs.size() / sizeof(ContactPair));
-  std::copy(all_pairs.begin(), all_pairs.end(), reinterpret_cast<char*>(out.contacts.data()));
-  sort_unique(out.contacts);
+std::vector<ContactPair> gather_contacts(Comm& comm, const VerletCellStrategy& strategy) {
+  std::vector<char> mine;
+  for (const ContactPair& c : strategy.contacts_list()) pack(mine, c);
+  std::vector<std::size_t> counts;
+  const std::vector<char> all = comm.gather(mine, counts);
+  std::vector<ContactPair> out(all.size() / sizeof(ContactPair));
+  std::copy(all.begin(), all.end(), reinterpret_cast<char*>(out.data()));
+  sort_unique(out);
   return out;
+}
+
+void owner_runs(const std::vector<int>& owner, std::vector<OwnerRun>& out) {
+  out.clear();
+  for (std::size_t i = 0, n = owner.size(); i < n;) {
+    std::size_t end = i + 1;
+    while (end < n && owner[end] == owner[i]) ++end;
+    out.push_back({i, end, owner[i]});
+    i = end;
+  }
 }
 
 }  // namespace sonodem

@@ -15,6 +15,13 @@
 
 namespace sonodem {
 
+// The index ranges [begin, end) of consecutive particles with one owner, in index order.
+struct OwnerRun {
+  std::size_t begin, end;
+  int rank;
+};
+void owner_runs(const std::vector<int>& owner, std::vector<OwnerRun>& out);
+
 class RankShare final : public WorkShare {
  public:
   // Partitions the strategy's rows among the ranks of comm by the bricks of domain.
@@ -34,20 +41,11 @@ class RankShare final : public WorkShare {
   Comm& comm_;
   Domain domain_;
   VerletCellStrategy& strategy_;
-  struct Run {
-    std::size_t begin, end;  // particles [begin, end) ...
-    int rank;                // ... owned by this rank
-  };
-  std::vector<Run> runs_;
+  std::vector<OwnerRun> runs_;
   std::vector<char> send_, recv_;
 };
 
-// Collective: the whole neighbour list and contact candidates on rank 0 (for its checkpoint);
-// other ranks get empty ones.
-struct GatheredLists {
-  NeighbourList list;
-  std::vector<ContactPair> contacts;
-};
-GatheredLists gather_lists(Comm& comm, const NeighbourList& local, const VerletCellStrategy& strategy);
+// Collective: every rank's contact candidates, sorted and unique, on rank 0 (empty elsewhere).
+std::vector<ContactPair> gather_contacts(Comm& comm, const VerletCellStrategy& strategy);
 
 }  // namespace sonodem

@@ -64,6 +64,24 @@ same "$work/np1" "$work/stop" "stopped on 2 ranks, resumed on 3"
 echo "SIGINT on one of 2 ranks: checkpoint, resumed on 3 ranks, identical"
 passed=$((passed + 1))
 
+# A checkpoint that cannot be written (its temporary file's name taken by a directory): every
+# rank stops with the error, the previous checkpoint stays, and the run resumes once it can.
+set +e
+"${mpi[@]}" -np 2 "$prog" run "$case" -o "$work/blocked" -q --interrupt-at-step 1000 "${sets[@]}" > /dev/null 2>&1
+cp "$work/blocked/checkpoint.bin" "$work/blocked_previous.bin"
+mkdir "$work/blocked/checkpoint.bin.tmp"
+timeout 300 "${mpi[@]}" -np 3 "$prog" resume "$work/blocked" -q > /dev/null 2> "$work/blocked.err"
+rc=$?
+set -e
+[ "$rc" -eq 1 ] && grep -q "cannot write checkpoint .*the previous checkpoint is kept" "$work/blocked.err" \
+  || { echo "FAIL: unwritable checkpoint on 3 ranks: exit $rc"; cat "$work/blocked.err"; exit 1; }
+cmp -s "$work/blocked/checkpoint.bin" "$work/blocked_previous.bin" || { echo "FAIL: the previous checkpoint was not kept"; exit 1; }
+rmdir "$work/blocked/checkpoint.bin.tmp"
+"${mpi[@]}" -np 2 "$prog" resume "$work/blocked" -q > /dev/null 2>&1
+same "$work/np1" "$work/blocked" "resumed after an unwritable checkpoint"
+echo "unwritable checkpoint on 3 ranks: all stopped (exit 1), previous checkpoint kept, resumed to identical files"
+passed=$((passed + 1))
+
 # The period-averaged integrator (whole periods per step, effects at Q phase points): 1, 2 and 3
 # ranks and the single-machine build give the same files; stopped on 2 ranks, resumed on 3.
 avg=("${sets[@]}" --set integrator.scheme=averaged --set run.t_end=0.015 --set output.interval=0.0025 --set output.vtk_interval=0.00375)

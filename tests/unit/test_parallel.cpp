@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 #include <random>
+#include <sstream>
 
 #include "cases/ensemble.hpp"
 #include "core/verlet_list.hpp"
@@ -12,7 +13,9 @@
 #include "physics/radiation_pressure.hpp"
 #include "physics/streaming_wake.hpp"
 #include "io/case_def.hpp"
+#include "io/checkpoint.hpp"
 #include "parallel/domain.hpp"
+#include "parallel/rank_checkpoint.hpp"
 
 using namespace sonodem;
 
@@ -74,6 +77,58 @@ TEST(PartitionedVerlet, RanksTogetherBuildExactlyTheRowsOfOneProcess) {
   }
   EXPECT_EQ(rows_seen, whole.size());
   EXPECT_EQ(contacts_seen, one.contacts_list().size());
+}
+
+// The parallel checkpoint (src/parallel/rank_checkpoint.cpp): the pieces that three ranks write
+// of their own rows land exactly where one process's NeighbourList::save puts the entries, and
+// the list's head and padding parts are save()'s bytes; the CRC-32 combines over the parts.
+TEST(RankCheckpoint, RanksPiecesTileTheEntriesOfOneProcessList) {
+  const double edge = 1e-3;
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(0.0, edge);
+  Particles p0;
+  for (int i = 0; i < 500; ++i) p0.push_back({u(rng), u(rng), u(rng)}, {}, 5e-6, 2000, i);
+  const VerletParams params{0.3 * edge, 0.05 * edge};
+  Particles whole = p0;
+  VerletCellStrategy one(params);
+  NeighbourList all;
+  one.build(whole, Box::cube(edge), all);
+  std::ostringstream saved(std::ios::binary);
+  all.save(saved);
+  std::vector<std::uint32_t> start{0};
+  for (std::size_t i = 0; i < all.particles(); ++i) start.push_back(all.end(i));
+  std::ostringstream head(std::ios::binary), padding(std::ios::binary);
+  all.save_head(head, start);
+  all.save_padding(padding);
+  const std::string file = saved.str(), h = head.str();
+  ASSERT_EQ(file.size(), h.size() + 4 * std::size_t{start.back()} + padding.str().size());
+  EXPECT_EQ(file.substr(0, h.size()), h);
+  EXPECT_EQ(file.substr(file.size() - padding.str().size()), padding.str());
+
+  const Domain d(3, edge);
+  std::string assembled(file.size(), '\0');
+  std::size_t written = 0, pieces = 0;
+  for (int r = 0; r < 3; ++r) {
+    Particles part = p0;
+    VerletCellStrategy s(params);
+    s.set_partition(r, [&](const Vec3& x) { return d.rank_of(x); });
+    NeighbourList mine;
+    s.build(part, Box::cube(edge), mine);
+    for (const FilePiece& piece : entry_pieces(mine, s.owners(), r, start, h.size())) {
+      ASSERT_LE(piece.offset + piece.bytes, file.size() - padding.str().size());
+      assembled.replace(piece.offset, piece.bytes, piece.data, piece.bytes);
+      written += piece.bytes;
+      ++pieces;
+    }
+  }
+  EXPECT_GT(pieces, 3u);  // the bricks' particles come in several runs each
+  EXPECT_EQ(written, 4 * std::size_t{start.back()});  // no entry twice
+  EXPECT_EQ(assembled.substr(h.size(), written), file.substr(h.size(), written));
+
+  const std::size_t cut = file.size() / 3;
+  EXPECT_EQ(checkpoint_crc_combine(checkpoint_crc(file.data(), cut), checkpoint_crc(file.data() + cut, file.size() - cut),
+                                   file.size() - cut),
+            checkpoint_crc(file.data(), file.size()));
 }
 
 // Another rank's rows are empty, so the effects compute the source terms of only the particles
