@@ -109,6 +109,7 @@ class NeighbourList {
   void save_head(std::ostream& out, const std::vector<std::uint32_t>& start) const;
   void save_padding(std::ostream& out) const;
   const std::uint32_t* words() const { return word_.data(); }
+  const std::vector<std::uint32_t>& row_starts() const { return start_; }
   friend bool operator==(const NeighbourList&, const NeighbourList&) = default;
 
  private:

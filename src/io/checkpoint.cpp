@@ -44,9 +44,9 @@ void load_particles(std::istream& in, Particles& p) {
   if (p.id.size() != p.x.size()) throw std::runtime_error("particle arrays of different lengths");
 }
 
-void write_file_atomically(const fs::path& file, const std::string& bytes) {
+void write_file_atomically(const fs::path& file, const std::vector<FilePiece>& pieces) {
   const fs::path tmp = file.string() + ".tmp";
-  std::string failure = write_file_posix(tmp.string(), {FilePiece{0, bytes.data(), bytes.size()}});
+  std::string failure = write_file_posix(tmp.string(), pieces);
   if (failure.empty() && ::rename(tmp.c_str(), file.c_str()) != 0)  // atomic on POSIX
     failure = std::string("rename: ") + std::strerror(errno);
   if (failure.empty()) return;
@@ -65,13 +65,27 @@ std::string header_bytes(std::uint64_t payload_bytes, std::uint64_t case_hash) {
   return out.str();
 }
 
-// The whole file, checked: size, magic, version, byte order, CRC and case. Returns the payload.
-std::string verified_payload(const fs::path& file, std::uint64_t case_hash) {
+// The bytes of a file, read once into one buffer.
+std::string file_bytes(const fs::path& file) {
   std::ifstream in(file, std::ios::binary);
-  if (!in) throw CheckpointError(fmt::format("no readable checkpoint '{}'", file.string()));
-  std::ostringstream s;
-  s << in.rdbuf();
-  const std::string bytes = s.str();
+  std::error_code ec;
+  const auto size = fs::file_size(file, ec);
+  if (!in || ec) throw CheckpointError(fmt::format("no readable checkpoint '{}'", file.string()));
+  std::string bytes(size, '\0');
+  if (!in.read(bytes.data(), static_cast<std::streamsize>(size)))
+    throw CheckpointError(fmt::format("no readable checkpoint '{}'", file.string()));
+  return bytes;
+}
+
+// Reads a buffer in place, without the copy an istringstream makes.
+struct BufferReader : std::streambuf {
+  BufferReader(char* data, std::size_t n) { setg(data, data, data + n); }
+};
+
+// The whole file, checked: size, magic, version, byte order, CRC and case. Returns the file; its
+// payload is the kHeaderSize bytes on, up to the CRC.
+std::string verified_file(const fs::path& file, std::uint64_t case_hash) {
+  std::string bytes = file_bytes(file);
   const std::string name = file.string();
   if (bytes.size() < sizeof kMagic || std::memcmp(bytes.data(), kMagic, sizeof kMagic) != 0)
     throw CheckpointError(fmt::format("'{}' is not a sonodem checkpoint", name));
@@ -95,7 +109,7 @@ std::string verified_payload(const fs::path& file, std::uint64_t case_hash) {
     throw CheckpointError(fmt::format("checkpoint '{}' is corrupted: CRC-32 {:08x}, stored {:08x}", name, actual, stored));
   if (load_at<std::uint64_t>(bytes, 32) != case_hash)
     throw CheckpointError(fmt::format("checkpoint '{}' belongs to another case than the run's case.toml", name));
-  return bytes.substr(kHeaderSize, payload);
+  return bytes;
 }
 }  // namespace
 
@@ -126,33 +140,34 @@ std::uint64_t fnv1a_hash(std::string_view text) {
   return h;
 }
 
+// The entries of the list are written from the list itself: no copy of the largest structure.
 void write_checkpoint(const fs::path& file, const Simulation& sim, const VerletCellStrategy& strategy,
                       VolumeOutputs& outputs, std::uint64_t case_hash) {
-  std::ostringstream body(std::ios::binary);
-  write_value(body, sim.counters());
-  save_particles(body, sim.particles());
-  sim.neighbour_list().save(body);
-  strategy.save(body);
-  outputs.save(body);
-  sim.integrator().save(body, sim);  // the integrator's own block, last (empty for the resolved schemes)
-  const std::string payload = body.str();
-  std::string bytes = header_bytes(payload.size(), case_hash) + payload;
-  const std::uint32_t crc = checkpoint_crc(bytes.data(), bytes.size());
-  bytes.append(reinterpret_cast<const char*>(&crc), sizeof crc);
-  write_file_atomically(file, bytes);
+  const NeighbourList& list = sim.neighbour_list();
+  const CheckpointFrame frame = checkpoint_frame(sim, list.row_starts(), strategy, outputs, case_hash);
+  const char* entries = reinterpret_cast<const char*>(list.words());
+  const std::uint64_t entry_bytes = 4 * std::uint64_t{list.entries()};
+  std::uint32_t crc = checkpoint_crc(frame.head.data(), frame.head.size());
+  crc = checkpoint_crc_combine(crc, checkpoint_crc(entries, entry_bytes), entry_bytes);
+  crc = checkpoint_crc_combine(crc, checkpoint_crc(frame.tail.data(), frame.tail.size()), frame.tail.size());
+  const std::uint64_t tail_at = frame.head.size() + entry_bytes;
+  write_file_atomically(file, {{0, frame.head.data(), frame.head.size()},
+                               {frame.head.size(), entries, entry_bytes},
+                               {tail_at, frame.tail.data(), frame.tail.size()},
+                               {tail_at + frame.tail.size(), reinterpret_cast<const char*>(&crc), sizeof crc}});
 }
 
 CheckpointFrame checkpoint_frame(const Simulation& sim, const std::vector<std::uint32_t>& start,
                                  const VerletCellStrategy& strategy, VolumeOutputs& outputs, std::uint64_t case_hash) {
   std::ostringstream head(std::ios::binary), tail(std::ios::binary);
-  write_value(head, sim.counters());  // as write_checkpoint
+  write_value(head, sim.counters());
   save_particles(head, sim.particles());
   sim.neighbour_list().save_head(head, start);
   sim.neighbour_list().save_padding(tail);
   strategy.save(tail);
   outputs.save(tail);
   sim.integrator().save(tail, sim);
-  CheckpointFrame frame{head.str(), tail.str()};
+  CheckpointFrame frame{std::move(head).str(), std::move(tail).str()};
   const std::uint64_t payload = frame.head.size() + 4 * std::uint64_t{start.back()} + frame.tail.size();
   frame.head.insert(0, header_bytes(payload, case_hash));
   return frame;
@@ -160,7 +175,9 @@ CheckpointFrame checkpoint_frame(const Simulation& sim, const std::vector<std::u
 
 void read_checkpoint(const fs::path& file, Simulation& sim, VerletCellStrategy& strategy, VolumeOutputs& outputs,
                      std::uint64_t case_hash) {
-  std::istringstream in(verified_payload(file, case_hash), std::ios::binary);
+  std::string bytes = verified_file(file, case_hash);
+  BufferReader payload(bytes.data() + kHeaderSize, bytes.size() - kHeaderSize - kTrailerSize);
+  std::istream in(&payload);
   try {
     read_value(in, sim.mutable_counters());
     load_particles(in, sim.mutable_particles());
