@@ -55,6 +55,7 @@ add_library(sonodem_core
   src/physics/wake.cpp
   src/physics/streaming_wake.cpp
   src/physics/streaming_wake_kernel.cpp
+  src/physics/streaming_row_avx512.cpp
   src/core/particles.cpp
   src/core/neighbours.cpp
   src/core/verlet_list.cpp
@@ -102,7 +103,8 @@ endif()
 target_include_directories(sonodem_core PUBLIC src)
 # The wake kernel needs glibc's vector exp (libmvec), which GCC only calls under -ffast-math.
 # The file avoids infinities and NaNs on purpose; reductions run in a fixed order per particle.
-set_source_files_properties(src/physics/wake.cpp src/physics/radiation_viscous_kernel.cpp src/physics/streaming_wake_kernel.cpp PROPERTIES COMPILE_OPTIONS "-ffast-math")
+set_source_files_properties(src/physics/wake.cpp src/physics/radiation_viscous_kernel.cpp src/physics/streaming_wake_kernel.cpp
+  src/physics/streaming_row_avx512.cpp PROPERTIES COMPILE_OPTIONS "-ffast-math")
 target_link_libraries(sonodem_core PUBLIC fmt::fmt OpenMP::OpenMP_CXX Eigen3::Eigen PRIVATE nlohmann_json::nlohmann_json ZLIB::ZLIB)
 # Eigen serves the streaming solver's small products, where threads only cost; the streaming
 # wake loads its table from data/ in the source tree.

@@ -30,7 +30,8 @@ inline __m512d reciprocal(__m512d x) {
 }
 
 // ln(x) for positive normal x: x = m 2^e with m in [sqrt(1/2), sqrt(2)), ln m = 2 atanh(s),
-// s = (m - 1)/(m + 1), |s| <= 0.172, the odd series to s^21 (relative error below 1e-16).
+// s = (m - 1)/(m + 1), |s| <= 0.172, the odd series to s^15 (absolute error below 2e-14: what
+// the tables need, eta to far better than their step; StreamingKernel.RowKernelMatchesPairForm).
 inline __m512d log_positive(__m512d x) {
   __m512d e = _mm512_getexp_pd(x);
   __m512d m = _mm512_getmant_pd(x, _MM_MANT_NORM_1_2, _MM_MANT_SIGN_zero);
@@ -39,8 +40,8 @@ inline __m512d log_positive(__m512d x) {
   e = _mm512_mask_add_pd(e, big, e, _mm512_set1_pd(1.0));
   const __m512d one = _mm512_set1_pd(1.0);
   const __m512d s = _mm512_mul_pd(_mm512_sub_pd(m, one), reciprocal(_mm512_add_pd(m, one))), s2 = _mm512_mul_pd(s, s);
-  __m512d p = _mm512_set1_pd(1.0 / 21.0);
-  for (int k = 19; k >= 1; k -= 2) p = _mm512_fmadd_pd(p, s2, _mm512_set1_pd(1.0 / k));
+  __m512d p = _mm512_set1_pd(1.0 / 15.0);
+  for (int k = 13; k >= 1; k -= 2) p = _mm512_fmadd_pd(p, s2, _mm512_set1_pd(1.0 / k));
   const __m512d ln_m = _mm512_mul_pd(_mm512_add_pd(s, s), p);
   return _mm512_fmadd_pd(e, _mm512_set1_pd(0.6931471805599453), ln_m);
 }

@@ -6,7 +6,6 @@
 
 #include "core/neighbours.hpp"
 #include "physics/streaming_avx512.hpp"
-#include "physics/wake_avx512.hpp"
 
 namespace sonodem {
 
@@ -132,117 +131,7 @@ Vec3 streaming_pair_velocity(const Vec3& r, const StreamingSourceTerms& s, doubl
 
 namespace sonodem {
 
-#ifdef SONODEM_STREAMING_AVX512
-// docs/model.md 5.2, the row form of streaming_pair_velocity, eight partners at a time (see
-// streaming_avx512.hpp): explicit P_n, P_n' (n = 2, 4, 6, 8, in m = mu^2), masks for the cutoff,
-// the mean field's range and the row's end.
-std::uint64_t streaming_row(const StreamingRowData& d, double xi, double yi, double zi, std::int64_t kb, std::int64_t ke,
-                            double* w) {
-  static_assert(kRowModes == 4, "the explicit Legendre polynomials below are for n = 2, 4, 6, 8");
-  using namespace avx512;
-  const auto c = [](double v) { return _mm512_set1_pd(v); };
-  const FirstOrderTable& first = d.first != nullptr ? *d.first : FirstOrderTable::instance();
-  const double* ft = first.values();
-  const __m512d one = c(1.0), zero = _mm512_setzero_pd();
-  const __m512d rc2 = c(d.rc2 > 0.0 ? d.rc2 : 1e300), inv_delta = c(d.inv_delta), delta = c(1.0 / d.inv_delta);
-  const __m512d eta_min = c(d.eta_min), inv_h = c(d.inv_h), h = c(d.h), top = c(static_cast<double>(d.rows - 1));
-  const __m512d f_low = c(FirstOrderTable::kEtaLow), f_inv = c(1.0 / FirstOrderTable::kStep);
-  const __m512d f_top = c(static_cast<double>(first.nodes() - 1) - 1e-9);
-  const __m512i lane = _mm512_set_epi64(7, 6, 5, 4, 3, 2, 1, 0), end = _mm512_set1_epi64(ke);
-  __m512d wx = zero, wy = zero, wz = zero;
-  std::uint64_t count = 0;
-  const PackedEntries& pe = d.entries;
-  const __m512d table = _mm512_loadu_pd(pe.shift_of);
-  const bool small = pe.image_bits <= 3;
-  const __m512i field_mask = _mm512_set1_epi64(pe.field_mask);
-  const __m128i at_x = _mm_cvtsi32_si128(pe.image_shift), at_y = _mm_cvtsi32_si128(pe.image_shift + pe.image_bits),
-                at_z = _mm_cvtsi32_si128(pe.image_shift + 2 * pe.image_bits);
-  alignas(64) std::int64_t at[8];
-  for (std::int64_t q = kb; q < ke; q += 8) {
-    // The eight sources' records (StreamingRowData::records), one field per vector.
-    __m512d src[8];
-    for (int l = 0; l < 8; ++l) src[l] = _mm512_load_pd(d.records + 8 * static_cast<std::size_t>(pe.word[q + l] & pe.index_mask));
-    transpose8(src);
-    const __m512i words = _mm512_cvtepu32_epi64(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(pe.word + q)));
-    const __m512d dx = _mm512_sub_pd(_mm512_sub_pd(c(xi), src[0]), shifts(words, field_mask, at_x, table, pe.shift_of, small));
-    const __m512d dy = _mm512_sub_pd(_mm512_sub_pd(c(yi), src[1]), shifts(words, field_mask, at_y, table, pe.shift_of, small));
-    const __m512d dz = _mm512_sub_pd(_mm512_sub_pd(c(zi), src[2]), shifts(words, field_mask, at_z, table, pe.shift_of, small));
-    __m512d r2 = _mm512_fmadd_pd(dx, dx, _mm512_fmadd_pd(dy, dy, _mm512_mul_pd(dz, dz)));
-    const __mmask8 inside = _mm512_cmp_epi64_mask(_mm512_add_epi64(_mm512_set1_epi64(q), lane), end, _MM_CMPINT_LT) &
-                            _mm512_cmp_pd_mask(r2, rc2, _CMP_LE_OQ) & _mm512_cmp_pd_mask(r2, zero, _CMP_GT_OQ);
-    if (inside == 0) continue;
-    r2 = _mm512_mask_blend_pd(inside, one, r2);
-    const __m512d inv_rr = rsqrt(r2), rr = _mm512_mul_pd(r2, inv_rr), mu = _mm512_mul_pd(dx, inv_rr);
-    const __m512d inv_rho = _mm512_mul_pd(inv_rr, delta), inv_rho2 = _mm512_mul_pd(inv_rho, inv_rho);
-    const __m512d eta = log_positive(_mm512_mul_pd(rr, inv_delta));
-    // Mean part: cubic Hermite between rows k and k + 1 of the source's class (16 consecutive values).
-    const __m512d x = _mm512_mul_pd(_mm512_sub_pd(eta, eta_min), inv_h);
-    const __mmask8 in_mean = inside & _mm512_cmp_pd_mask(x, zero, _CMP_GE_OQ) & _mm512_cmp_pd_mask(x, top, _CMP_LT_OQ);
-    const __m512d xc = _mm512_maskz_mov_pd(in_mean, x);
-    const __m512i k = _mm512_cvttpd_epi64(xc);
-    _mm512_store_si512(at, _mm512_add_epi64(_mm512_cvttpd_epi64(src[3]), _mm512_slli_epi64(k, 3)));
-    __m512d r0[8], r1[8];
-    for (int l = 0; l < 8; ++l) { r0[l] = _mm512_loadu_pd(d.pool + at[l]); r1[l] = _mm512_loadu_pd(d.pool + at[l] + 8); }
-    transpose8(r0);
-    transpose8(r1);
-    const __m512d s = _mm512_sub_pd(xc, _mm512_cvtepi64_pd(k)), s2 = _mm512_mul_pd(s, s), s3 = _mm512_mul_pd(s2, s);
-    const __m512d h00 = _mm512_fmadd_pd(c(2.0), s3, _mm512_fmadd_pd(c(-3.0), s2, one));
-    const __m512d h10 = _mm512_mul_pd(_mm512_fmadd_pd(c(-2.0), s2, _mm512_add_pd(s3, s)), h);
-    const __m512d h01 = _mm512_fmadd_pd(c(-2.0), s3, _mm512_mul_pd(c(3.0), s2));
-    const __m512d h11 = _mm512_mul_pd(_mm512_sub_pd(s3, s2), h);
-    const __m512d d00 = _mm512_mul_pd(_mm512_fmsub_pd(c(6.0), s2, _mm512_mul_pd(c(6.0), s)), inv_h);
-    const __m512d d10 = _mm512_fmadd_pd(c(3.0), s2, _mm512_fmadd_pd(c(-4.0), s, one));
-    const __m512d d11 = _mm512_fmsub_pd(c(3.0), s2, _mm512_add_pd(s, s));
-    __m512d g[kRowModes], gd[kRowModes];
-    for (int e = 0; e < kRowModes; ++e) {
-      const __m512d g0 = r0[e], q0 = r0[kRowModes + e], g1 = r1[e], q1 = r1[kRowModes + e];
-      g[e] = _mm512_fmadd_pd(h00, g0, _mm512_fmadd_pd(h10, q0, _mm512_fmadd_pd(h01, g1, _mm512_mul_pd(h11, q1))));
-      gd[e] = _mm512_fmadd_pd(d00, _mm512_sub_pd(g0, g1), _mm512_fmadd_pd(d10, q0, _mm512_mul_pd(d11, q1)));
-    }
-    const __m512d m = _mm512_mul_pd(mu, mu);
-    const auto poly = [&](std::initializer_list<double> coeffs) {  // Horner in m, highest first
-      __m512d p = zero;
-      for (double a : coeffs) p = _mm512_fmadd_pd(p, m, c(a));
-      return p;
-    };
-    const __m512d p2 = poly({1.5, -0.5}), p4 = poly({35.0 / 8, -30.0 / 8, 3.0 / 8});
-    const __m512d p6 = poly({231.0 / 16, -315.0 / 16, 105.0 / 16, -5.0 / 16});
-    const __m512d p8 = poly({6435.0 / 128, -12012.0 / 128, 6930.0 / 128, -1260.0 / 128, 35.0 / 128});
-    const __m512d dp2 = _mm512_mul_pd(c(3.0), mu), dp4 = _mm512_mul_pd(mu, poly({17.5, -7.5}));
-    const __m512d dp6 = _mm512_mul_pd(mu, poly({693.0 / 8, -630.0 / 8, 105.0 / 8}));
-    const __m512d dp8 = _mm512_mul_pd(mu, poly({6435.0 / 16, -9009.0 / 16, 3465.0 / 16, -315.0 / 16}));
-    const __m512d sr = _mm512_fmadd_pd(_mm512_mul_pd(c(6.0), g[0]), p2,
-                       _mm512_fmadd_pd(_mm512_mul_pd(c(20.0), g[1]), p4,
-                       _mm512_fmadd_pd(_mm512_mul_pd(c(42.0), g[2]), p6, _mm512_mul_pd(_mm512_mul_pd(c(72.0), g[3]), p8))));
-    const __m512d st = _mm512_fmadd_pd(gd[0], dp2, _mm512_fmadd_pd(gd[1], dp4, _mm512_fmadd_pd(gd[2], dp6, _mm512_mul_pd(gd[3], dp8))));
-    const __m512d scale = _mm512_maskz_mul_pd(in_mean, src[4], inv_rho2);
-    __m512d u_r = _mm512_mul_pd(scale, sr), v = _mm512_mul_pd(_mm512_sub_pd(zero, scale), st);
-    if (d.first != nullptr) {  // first-order part: T1, T2 linear in eta between nodes kf and kf + 1
-      const __m512d xf = _mm512_min_pd(_mm512_max_pd(_mm512_mul_pd(_mm512_sub_pd(eta, f_low), f_inv), zero), f_top);
-      const __m512i kf = _mm512_cvttpd_epi64(xf);
-      _mm512_store_si512(at, _mm512_slli_epi64(kf, 2));
-      __m512d t[8];
-      for (int l = 0; l < 8; ++l) t[l] = _mm512_loadu_pd(ft + at[l]);
-      transpose8(t);
-      const __m512d sf = _mm512_sub_pd(xf, _mm512_cvtepi64_pd(kf)), uf = _mm512_sub_pd(one, sf);
-      for (int e = 0; e < 4; ++e) t[e] = _mm512_fmadd_pd(uf, t[e], _mm512_mul_pd(sf, t[4 + e]));
-      const __m512d a = src[5], b_r = src[6], b_i = src[7];
-      const __m512d inv3 = _mm512_mul_pd(inv_rho2, inv_rho);
-      const __m512d c1 = _mm512_fnmadd_pd(b_i, t[1], _mm512_fmadd_pd(b_r, t[0], a));
-      const __m512d c2 = _mm512_fnmadd_pd(b_i, t[3], _mm512_fmadd_pd(b_r, t[2], a));
-      u_r = _mm512_fmadd_pd(_mm512_mul_pd(_mm512_add_pd(mu, mu), c1), inv3, u_r);
-      v = _mm512_fmadd_pd(c2, inv3, v);
-    }
-    const __m512d radial = _mm512_mul_pd(_mm512_fmadd_pd(v, mu, u_r), inv_rr);
-    wx = _mm512_mask_add_pd(wx, inside, wx, _mm512_fmsub_pd(radial, dx, v));
-    wy = _mm512_mask_add_pd(wy, inside, wy, _mm512_mul_pd(radial, dy));
-    wz = _mm512_mask_add_pd(wz, inside, wz, _mm512_mul_pd(radial, dz));
-    count += static_cast<std::uint64_t>(__builtin_popcount(inside));
-  }
-  w[0] = _mm512_reduce_add_pd(wx); w[1] = _mm512_reduce_add_pd(wy); w[2] = _mm512_reduce_add_pd(wz);
-  return count;
-}
-#else
+#ifndef SONODEM_STREAMING_AVX512  // else streaming_row_avx512.cpp
 // docs/model.md 5.2, the row form of streaming_pair_velocity: explicit P_n, P_n' (n = 2, 4, 6, 8,
 // in m = mu^2) instead of the recursion, masks instead of branches.
 std::uint64_t streaming_row(const StreamingRowData& d, double xi, double yi, double zi, std::int64_t kb, std::int64_t ke,

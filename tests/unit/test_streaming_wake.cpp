@@ -185,7 +185,7 @@ TEST(StreamingKernel, RowKernelMatchesPairForm) {
   ASSERT_EQ(rows.modes, kRowModes);
   std::vector<double> pool(rows.data.size(), 0.0);  // the zero class first, as the effect lays it out
   pool.insert(pool.end(), rows.data.begin(), rows.data.end());
-  const std::size_t n = 37;
+  const std::size_t n = 157;  // several of the AVX-512 kernel's chunks of 64 partners, the last one partial
   std::vector<double> x(n), y(n), z(n);
   // Packed entries (core/neighbours.hpp): index in the low 24 bits, 2 bits of image per axis with
   // a bias of 1, so that field 1 is the zero shift.
@@ -196,7 +196,7 @@ TEST(StreamingKernel, RowKernelMatchesPairForm) {
   std::vector<std::uint32_t> partner(n + 8, zero_image);
   const StreamingSourceTerms t = terms_of(s, &rows, 0.7);
   for (std::size_t k = 0; k < n; ++k) {
-    const double r = 5e-6 * std::pow(1.13, static_cast<double>(k)), th = 0.37 * static_cast<double>(k);
+    const double r = 5e-6 * std::pow(1.13, static_cast<double>(k % 50)), th = 0.37 * static_cast<double>(k);  // some beyond r_c
     x[k] = r * std::cos(th); y[k] = r * std::sin(th) * 0.6; z[k] = r * std::sin(th) * 0.8;
     const double fields[8] = {x[k], y[k], z[k], static_cast<double>(rows.data.size()), t.w_re_m_s, t.alpha_re, t.beta_re, t.beta_im};
     std::copy(fields, fields + 8, rec + 8 * k);
