@@ -64,59 +64,93 @@ inline __m512d shifts(__m512i words, __m512i field_mask, __m128i at, __m512d tab
   return small ? _mm512_permutexvar_pd(field, table8) : _mm512_i64gather_pd(field, table, 8);
 }
 
-// Wake at particle (xi, yi, zi) from entries kb .. ke-1; reads up to 7 entries of padding past ke.
-inline std::uint64_t wake_row(const double* __restrict rec, const PackedEntries& e, double xi, double yi, double zi,
-                              std::int64_t kb, std::int64_t ke, double rc2, double sigma, double* w) {
-  const std::uint32_t* __restrict word = e.word;
-  const std::uint32_t index_mask = e.index_mask;
-  const __m512d table = _mm512_loadu_pd(e.shift_of);
+// What the first pass of wake_row leaves for the second, for eight partners.
+struct alignas(64) WakeBatch {
+  double dx[8], dy[8], dz[8];     // r = x_i - x_j [m]
+  double ex[8], ey[8], ez[8];     // e_U of the source
+  double kr[8], a[8], c[8];       // k r, k r (1 - c), c = cos(angle between r and e_U)
+  double inv_r[8], a0[8], k[8];   // 1/r [1/m] (0 outside), A0 (0 outside) [m^3/s], k [1/m]
+};
+inline constexpr int kWakeChunk = 8;  // batches per pass: 64 partners, 6 KB (stays in L1)
+
+// Pass one for partners q .. q+7: geometry up to the exponent. Returns the lanes inside r_c.
+inline __mmask8 wake_geometry(const double* __restrict rec, const PackedEntries& e, __m512d vxi, __m512d vyi,
+                              __m512d vzi, std::int64_t q, std::int64_t ke, __m512d vrc2, WakeBatch& b) {
+  const __m512d table = _mm512_loadu_pd(e.shift_of), one = _mm512_set1_pd(1.0), zero = _mm512_setzero_pd();
   const bool small = e.image_bits <= 3;
   const __m512i field_mask = _mm512_set1_epi64(e.field_mask);
   const __m128i at_x = _mm_cvtsi32_si128(e.image_shift), at_y = _mm_cvtsi32_si128(e.image_shift + e.image_bits),
                 at_z = _mm_cvtsi32_si128(e.image_shift + 2 * e.image_bits);
-  const __m512d vxi = _mm512_set1_pd(xi), vyi = _mm512_set1_pd(yi), vzi = _mm512_set1_pd(zi);
-  const __m512d one = _mm512_set1_pd(1.0), zero = _mm512_setzero_pd(), vrc2 = _mm512_set1_pd(rc2);
+  __m512d r[8];
+  for (int k = 0; k < 8; ++k) r[k] = _mm512_load_pd(rec + 8 * static_cast<std::size_t>(e.word[q + k] & e.index_mask));
+  transpose8(r);  // r[0..7] = x, y, z, e_Ux, e_Uy, e_Uz, k, A0
+  const __m512i words = _mm512_cvtepu32_epi64(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(e.word + q)));
+  const __m512d dx = _mm512_sub_pd(_mm512_sub_pd(vxi, r[0]), shifts(words, field_mask, at_x, table, e.shift_of, small));
+  const __m512d dy = _mm512_sub_pd(_mm512_sub_pd(vyi, r[1]), shifts(words, field_mask, at_y, table, e.shift_of, small));
+  const __m512d dz = _mm512_sub_pd(_mm512_sub_pd(vzi, r[2]), shifts(words, field_mask, at_z, table, e.shift_of, small));
+  const __m512d r2 = _mm512_fmadd_pd(dx, dx, _mm512_fmadd_pd(dy, dy, _mm512_mul_pd(dz, dz)));
   const __m512i lane = _mm512_set_epi64(7, 6, 5, 4, 3, 2, 1, 0);
-  __m512d ax = zero, ay = zero, az = zero;
+  const __mmask8 valid = _mm512_cmplt_epi64_mask(lane, _mm512_set1_epi64(ke - q));
+  const __mmask8 inside = valid & _mm512_cmp_pd_mask(r2, vrc2, _CMP_LE_OQ) & _mm512_cmp_pd_mask(r[7], zero, _CMP_NEQ_OQ);
+  if (inside == 0) return inside;
+  const __m512d rr = _mm512_sqrt_pd(r2);
+  const __m512d inv_r = _mm512_maskz_div_pd(inside, one, rr);
+  const __m512d c = _mm512_mul_pd(_mm512_fmadd_pd(dx, r[3], _mm512_fmadd_pd(dy, r[4], _mm512_mul_pd(dz, r[5]))), inv_r);
+  const __m512d kr = _mm512_mul_pd(r[6], rr);
+  _mm512_store_pd(b.dx, dx); _mm512_store_pd(b.dy, dy); _mm512_store_pd(b.dz, dz);
+  _mm512_store_pd(b.ex, r[3]); _mm512_store_pd(b.ey, r[4]); _mm512_store_pd(b.ez, r[5]);
+  _mm512_store_pd(b.kr, kr); _mm512_store_pd(b.a, _mm512_mul_pd(kr, _mm512_sub_pd(one, c))); _mm512_store_pd(b.c, c);
+  _mm512_store_pd(b.inv_r, inv_r); _mm512_store_pd(b.a0, _mm512_maskz_mov_pd(inside, r[7])); _mm512_store_pd(b.k, r[6]);
+  return inside;
+}
+
+// Pass two for one batch: the wake of its partners, added to w (lanes outside have a0 = 0).
+inline void wake_field(const WakeBatch& b, double sigma, __m512d w[3]) {
+  const __m512d one = _mm512_set1_pd(1.0), zero = _mm512_setzero_pd();
+  const __m512d a = _mm512_load_pd(b.a), c = _mm512_load_pd(b.c), kr = _mm512_load_pd(b.kr);
+  const __m512d inv_r = _mm512_load_pd(b.inv_r), a0 = _mm512_load_pd(b.a0);
+  const __m512d e = exp_nonpositive(_mm512_sub_pd(zero, a));
+  // 1 - E: the series to a^5 below a = 1e-3, where 1 - E would lose digits.
+  __m512d series = _mm512_set1_pd(1.0 / 120.0);
+  series = _mm512_fnmadd_pd(a, series, _mm512_set1_pd(1.0 / 24.0));
+  series = _mm512_fnmadd_pd(a, series, _mm512_set1_pd(1.0 / 6.0));
+  series = _mm512_fnmadd_pd(a, series, _mm512_set1_pd(0.5));
+  series = _mm512_mul_pd(a, _mm512_fnmadd_pd(a, series, one));
+  const __mmask8 small = _mm512_cmp_pd_mask(a, _mm512_set1_pd(1e-3), _CMP_LT_OQ);
+  const __m512d one_minus_e = _mm512_mask_blend_pd(small, _mm512_sub_pd(one, e), series);
+  const __m512d w_r = _mm512_mul_pd(_mm512_mul_pd(a0, _mm512_mul_pd(inv_r, inv_r)),
+                                    _mm512_fnmadd_pd(_mm512_mul_pd(e, kr), _mm512_add_pd(one, c), one_minus_e));
+  const __m512d w_t = _mm512_mul_pd(_mm512_mul_pd(_mm512_set1_pd(sigma), a0),
+                                    _mm512_mul_pd(_mm512_mul_pd(_mm512_load_pd(b.k), e), inv_r));
+  const __m512d radial = _mm512_mul_pd(_mm512_fmadd_pd(w_t, c, w_r), inv_r);
+  w[0] = _mm512_add_pd(w[0], _mm512_fnmadd_pd(w_t, _mm512_load_pd(b.ex), _mm512_mul_pd(radial, _mm512_load_pd(b.dx))));
+  w[1] = _mm512_add_pd(w[1], _mm512_fnmadd_pd(w_t, _mm512_load_pd(b.ey), _mm512_mul_pd(radial, _mm512_load_pd(b.dy))));
+  w[2] = _mm512_add_pd(w[2], _mm512_fnmadd_pd(w_t, _mm512_load_pd(b.ez), _mm512_mul_pd(radial, _mm512_load_pd(b.dz))));
+}
+
+// Wake at particle (xi, yi, zi) from entries kb .. ke-1; reads up to 7 entries of padding past ke.
+// Two passes over chunks of the row (geometry, then the field), so that the long chain of one
+// batch (transpose, square root, division, exponential) overlaps with the next batches'.
+inline std::uint64_t wake_row(const double* __restrict rec, const PackedEntries& e, double xi, double yi, double zi,
+                              std::int64_t kb, std::int64_t ke, double rc2, double sigma, double* w) {
+  const __m512d vxi = _mm512_set1_pd(xi), vyi = _mm512_set1_pd(yi), vzi = _mm512_set1_pd(zi), vrc2 = _mm512_set1_pd(rc2);
+  __m512d sum[3] = {_mm512_setzero_pd(), _mm512_setzero_pd(), _mm512_setzero_pd()};
   std::uint64_t count = 0;
-  for (std::int64_t q = kb; q < ke; q += 8) {
-    __m512d r[8];
-    for (int k = 0; k < 8; ++k) r[k] = _mm512_load_pd(rec + 8 * static_cast<std::size_t>(word[q + k] & index_mask));
-    transpose8(r);  // r[0..7] = x, y, z, e_Ux, e_Uy, e_Uz, k, A0
-    const __m512i words = _mm512_cvtepu32_epi64(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(word + q)));
-    const __m512d dx = _mm512_sub_pd(_mm512_sub_pd(vxi, r[0]), shifts(words, field_mask, at_x, table, e.shift_of, small));
-    const __m512d dy = _mm512_sub_pd(_mm512_sub_pd(vyi, r[1]), shifts(words, field_mask, at_y, table, e.shift_of, small));
-    const __m512d dz = _mm512_sub_pd(_mm512_sub_pd(vzi, r[2]), shifts(words, field_mask, at_z, table, e.shift_of, small));
-    const __m512d r2 = _mm512_fmadd_pd(dx, dx, _mm512_fmadd_pd(dy, dy, _mm512_mul_pd(dz, dz)));
-    const __mmask8 valid = _mm512_cmplt_epi64_mask(lane, _mm512_set1_epi64(ke - q));
-    const __mmask8 inside = valid & _mm512_cmp_pd_mask(r2, vrc2, _CMP_LE_OQ) & _mm512_cmp_pd_mask(r[7], zero, _CMP_NEQ_OQ);
-    count += static_cast<std::uint64_t>(__builtin_popcount(inside));
-    const __m512d rr = _mm512_sqrt_pd(r2);
-    const __m512d inv_r = _mm512_maskz_div_pd(inside, one, rr);
-    const __m512d c = _mm512_mul_pd(_mm512_fmadd_pd(dx, r[3], _mm512_fmadd_pd(dy, r[4], _mm512_mul_pd(dz, r[5]))), inv_r);
-    const __m512d kr = _mm512_mul_pd(r[6], rr);
-    const __m512d a = _mm512_mul_pd(kr, _mm512_sub_pd(one, c));
-    const __m512d e = exp_nonpositive(_mm512_sub_pd(zero, a));
-    // 1 - E: the series to a^5 below a = 1e-3, where 1 - E would lose digits.
-    __m512d series = _mm512_set1_pd(1.0 / 120.0);
-    series = _mm512_fnmadd_pd(a, series, _mm512_set1_pd(1.0 / 24.0));
-    series = _mm512_fnmadd_pd(a, series, _mm512_set1_pd(1.0 / 6.0));
-    series = _mm512_fnmadd_pd(a, series, _mm512_set1_pd(0.5));
-    series = _mm512_mul_pd(a, _mm512_fnmadd_pd(a, series, one));
-    const __mmask8 small = _mm512_cmp_pd_mask(a, _mm512_set1_pd(1e-3), _CMP_LT_OQ);
-    const __m512d one_minus_e = _mm512_mask_blend_pd(small, _mm512_sub_pd(one, e), series);
-    const __m512d a0 = _mm512_maskz_mov_pd(inside, r[7]);
-    const __m512d w_r = _mm512_mul_pd(_mm512_mul_pd(a0, _mm512_mul_pd(inv_r, inv_r)),
-                                      _mm512_fnmadd_pd(_mm512_mul_pd(e, kr), _mm512_add_pd(one, c), one_minus_e));
-    const __m512d w_t = _mm512_mul_pd(_mm512_mul_pd(_mm512_set1_pd(sigma), a0), _mm512_mul_pd(_mm512_mul_pd(r[6], e), inv_r));
-    const __m512d radial = _mm512_mul_pd(_mm512_fmadd_pd(w_t, c, w_r), inv_r);
-    ax = _mm512_add_pd(ax, _mm512_fnmadd_pd(w_t, r[3], _mm512_mul_pd(radial, dx)));
-    ay = _mm512_add_pd(ay, _mm512_fnmadd_pd(w_t, r[4], _mm512_mul_pd(radial, dy)));
-    az = _mm512_add_pd(az, _mm512_fnmadd_pd(w_t, r[5], _mm512_mul_pd(radial, dz)));
+  WakeBatch batch[kWakeChunk];
+  __mmask8 inside[kWakeChunk];
+  for (std::int64_t q0 = kb; q0 < ke; q0 += 8 * kWakeChunk) {
+    int batches = 0;
+    for (std::int64_t q = q0; q < ke && batches < kWakeChunk; q += 8, ++batches)
+      inside[batches] = wake_geometry(rec, e, vxi, vyi, vzi, q, ke, vrc2, batch[batches]);
+    for (int j = 0; j < batches; ++j) {
+      if (inside[j] == 0) continue;
+      wake_field(batch[j], sigma, sum);
+      count += static_cast<std::uint64_t>(__builtin_popcount(inside[j]));
+    }
   }
-  w[0] = _mm512_reduce_add_pd(ax);
-  w[1] = _mm512_reduce_add_pd(ay);
-  w[2] = _mm512_reduce_add_pd(az);
+  w[0] = _mm512_reduce_add_pd(sum[0]);
+  w[1] = _mm512_reduce_add_pd(sum[1]);
+  w[2] = _mm512_reduce_add_pd(sum[2]);
   return count;
 }
 
