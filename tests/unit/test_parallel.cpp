@@ -40,25 +40,46 @@ TEST(Domain, EveryPositionHasOneOwnerAndBricksHoldEqualShares) {
   EXPECT_EQ(d.rank_of({1.999999, 1.999999, 1.999999}), 5);
 }
 
+namespace {
+// n particles of radius 5 um, uniform in a 1 mm cube, and the Verlet list (r_c = 0.3 mm, skin
+// 0.05 mm) that one process builds, or (rank_part) that rank r of a Domain builds.
+struct OneProcess {
+  static constexpr double edge = 1e-3;
+  VerletParams params{0.3 * edge, 0.05 * edge};
+  Particles initial, whole;
+  VerletCellStrategy strategy{params};
+  NeighbourList list;
+  OneProcess(unsigned seed, int n) {
+    std::mt19937_64 rng(seed);
+    std::uniform_real_distribution<double> u(0.0, edge);
+    for (int i = 0; i < n; ++i) initial.push_back({u(rng), u(rng), u(rng)}, {}, 5e-6, 2000, i);
+    whole = initial;
+    strategy.build(whole, Box::cube(edge), list);
+  }
+};
+struct RankPart {
+  Particles part;
+  VerletCellStrategy s;
+  NeighbourList mine;
+  RankPart(const OneProcess& one, const Domain& d, int r) : part(one.initial), s(one.params) {
+    s.set_partition(r, [d](const Vec3& x) { return d.rank_of(x); });
+    s.build(part, Box::cube(OneProcess::edge), mine);
+  }
+};
+}  // namespace
+
 TEST(PartitionedVerlet, RanksTogetherBuildExactlyTheRowsOfOneProcess) {
-  const double edge = 1e-3;
-  std::mt19937_64 rng(5);
-  std::uniform_real_distribution<double> u(0.0, edge);
-  Particles p0;
-  for (int i = 0; i < 400; ++i) p0.push_back({u(rng), u(rng), u(rng)}, {}, 5e-6, 2000, i);
-  const VerletParams params{0.3 * edge, 0.05 * edge};
-  Particles whole = p0;
-  VerletCellStrategy one(params);
-  NeighbourList all;
-  one.build(whole, Box::cube(edge), all);
-  const Domain d(3, edge);
+  const OneProcess one_process(5, 400);
+  const Particles& whole = one_process.whole;
+  const VerletCellStrategy& one = one_process.strategy;
+  const NeighbourList& all = one_process.list;
+  const Domain d(3, OneProcess::edge);
   std::size_t rows_seen = 0, contacts_seen = 0;
   for (int r = 0; r < 3; ++r) {
-    Particles part = p0;
-    VerletCellStrategy s(params);
-    s.set_partition(r, [&](const Vec3& x) { return d.rank_of(x); });
-    NeighbourList mine;
-    s.build(part, Box::cube(edge), mine);
+    const RankPart rp(one_process, d, r);
+    const Particles& part = rp.part;
+    const VerletCellStrategy& s = rp.s;
+    const NeighbourList& mine = rp.mine;
     ASSERT_EQ(part.id, whole.id);  // the same order on every rank
     for (std::size_t i = 0; i < part.size(); ++i) {
       if (s.owners()[i] != r) {
@@ -83,16 +104,8 @@ TEST(PartitionedVerlet, RanksTogetherBuildExactlyTheRowsOfOneProcess) {
 // of their own rows land exactly where one process's NeighbourList::save puts the entries, and
 // the list's head and padding parts are save()'s bytes; the CRC-32 combines over the parts.
 TEST(RankCheckpoint, RanksPiecesTileTheEntriesOfOneProcessList) {
-  const double edge = 1e-3;
-  std::mt19937_64 rng(7);
-  std::uniform_real_distribution<double> u(0.0, edge);
-  Particles p0;
-  for (int i = 0; i < 500; ++i) p0.push_back({u(rng), u(rng), u(rng)}, {}, 5e-6, 2000, i);
-  const VerletParams params{0.3 * edge, 0.05 * edge};
-  Particles whole = p0;
-  VerletCellStrategy one(params);
-  NeighbourList all;
-  one.build(whole, Box::cube(edge), all);
+  const OneProcess one_process(7, 500);
+  const NeighbourList& all = one_process.list;
   std::ostringstream saved(std::ios::binary);
   all.save(saved);
   std::vector<std::uint32_t> start{0};
@@ -105,16 +118,12 @@ TEST(RankCheckpoint, RanksPiecesTileTheEntriesOfOneProcessList) {
   EXPECT_EQ(file.substr(0, h.size()), h);
   EXPECT_EQ(file.substr(file.size() - padding.str().size()), padding.str());
 
-  const Domain d(3, edge);
+  const Domain d(3, OneProcess::edge);
   std::string assembled(file.size(), '\0');
   std::size_t written = 0, pieces = 0;
   for (int r = 0; r < 3; ++r) {
-    Particles part = p0;
-    VerletCellStrategy s(params);
-    s.set_partition(r, [&](const Vec3& x) { return d.rank_of(x); });
-    NeighbourList mine;
-    s.build(part, Box::cube(edge), mine);
-    for (const FilePiece& piece : entry_pieces(mine, s.owners(), r, start, h.size())) {
+    const RankPart rp(one_process, d, r);
+    for (const FilePiece& piece : entry_pieces(rp.mine, rp.s.owners(), r, start, h.size())) {
       ASSERT_LE(piece.offset + piece.bytes, file.size() - padding.str().size());
       assembled.replace(piece.offset, piece.bytes, piece.data, piece.bytes);
       written += piece.bytes;
