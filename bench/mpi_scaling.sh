@@ -11,6 +11,9 @@
 #   SCHEME averaged: the period-averaged integrator with the settings docs/configuration.md
 #   recommends for volumes (history predictor, 2 corrections); a step is one acoustic period.
 #   Writes docs/bench/mpi_scaling-<host>[-averaged].csv.
+#   REPEATS=R (default 1) runs the three configurations R times, in turn (1 rank, 2 ranks, 1 rank
+#   with 2N; then again), and the efficiencies and the model use each configuration's median:
+#   single runs on a shared host scatter by up to 10 %.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 nper=${1:-200000} steps=${2:-40} scheme=${3:-exponential}
@@ -31,9 +34,9 @@ t_end=$(python3 -c "print($steps * $dt)")
 out=docs/bench/mpi_scaling-$(hostname -s 2>/dev/null || echo host)$suffix.csv
 work=${TMPDIR:-/tmp}/sonodem_mpi_scaling
 mkdir -p docs/bench "$work"
-echo "kind,ranks,n,steps,loop_s,s_per_step,forces_s,neighbours_s,cpu_max_s,cpu_sum_s,cpu_s_per_step,bytes_per_step,max_rss_mb_per_rank" > "$out"
-run() {  # run KIND RANKS N
-  local kind=$1 np=$2 n=$3 log="$work/$1_$2_$3.log"
+echo "kind,ranks,n,steps,loop_s,s_per_step,forces_s,neighbours_s,cpu_max_s,cpu_sum_s,cpu_s_per_step,bytes_per_step,max_rss_mb_per_rank,repeat" > "$out"
+run() {  # run KIND RANKS N REPEAT
+  local kind=$1 np=$2 n=$3 repeat=$4 log="$work/$1_$2_$3.log"
   OMP_NUM_THREADS=1 mpirun --allow-run-as-root --oversubscribe -np "$np" /usr/bin/time -f "rss_kb %M" \
     "$prog" run "$case" -o "$work/$kind-$np-$n" --set volume.count="$n" --set wake.tangential=oseen \
     --set run.t_end="$t_end" --set output.interval="$t_end" --set output.histogram_interval="$t_end" \
@@ -46,11 +49,13 @@ run() {  # run KIND RANKS N
   cpu_sum=$(sed -n 's/^loop CPU time: \([0-9.]*\) s on the busiest rank, \([0-9.]*\) s.*/\2/p' "$log")
   bytes=$(sed -n 's/.*; \([0-9.e+]*\) bytes sent per step.*/\1/p' "$log"); bytes=${bytes:-0}
   rss=$(awk '$1 == "rss_kb" {printf "%s%.0f", sep, $2 / 1024; sep = "/"}' "$log")
-  echo "$kind,$np,$n,$steps,$loop,$(python3 -c "print(f'{$loop / $steps:.4g}')"),$forces,$neigh,$cpu_max,$cpu_sum,$(python3 -c "print(f'{$cpu_max / $steps:.4g}')"),$bytes,$rss" | tee -a "$out"
+  echo "$kind,$np,$n,$steps,$loop,$(python3 -c "print(f'{$loop / $steps:.4g}')"),$forces,$neigh,$cpu_max,$cpu_sum,$(python3 -c "print(f'{$cpu_max / $steps:.4g}')"),$bytes,$rss,$repeat" | tee -a "$out"
 }
-run weak 1 "$nper"
-run weak 2 $((2 * nper))
-run strong 1 $((2 * nper))
+for repeat in $(seq "${REPEATS:-1}"); do
+  run weak 1 "$nper" "$repeat"
+  run weak 2 $((2 * nper)) "$repeat"
+  run strong 1 $((2 * nper)) "$repeat"
+done
 python3 - "$out" "$nper" <<'PY'
 # Cost model per step on P ranks (docs/mpi.md), fitted to the three runs:
 #   implemented (replicated data): T(N, P) = a N + b N / P, where a = replicated per-particle work
@@ -59,11 +64,18 @@ python3 - "$out" "$nper" <<'PY'
 #   halo exchange (brick decomposition with ghosts, not implemented): T = b N / P + ghost traffic,
 #   ghosts = halo fraction f(brick) = ((l + 2h)^3 - l^3) / l^3 of the brick's particles,
 #   l = (N / (P N0))^(1/3), h = r_c + skin.
-import csv, sys
-rows = {(r["kind"], int(r["ranks"])): r for r in csv.DictReader(open(sys.argv[1]))}
+import csv, statistics, sys
+groups = {}
+for r in csv.DictReader(open(sys.argv[1])):
+    groups.setdefault((r["kind"], int(r["ranks"])), []).append(r)
+rows = {k: v[0] for k, v in groups.items()}
 nper = int(sys.argv[2])
-wall = lambda k, p: float(rows[(k, p)]["s_per_step"])
-t = lambda k, p: float(rows[(k, p)]["cpu_s_per_step"])  # busiest rank's CPU time per step
+median = lambda k, p, col: statistics.median(float(r[col]) for r in groups[(k, p)])
+wall = lambda k, p: median(k, p, "s_per_step")
+t = lambda k, p: median(k, p, "cpu_s_per_step")  # busiest rank's CPU time per step (median of the repeats)
+if max(len(v) for v in groups.values()) > 1:
+    for (k, p), v in sorted(groups.items()):
+        print(f"{k}, {p} rank(s): busiest rank's CPU per step " + ", ".join(r["cpu_s_per_step"] for r in v) + " s")
 print(f"weak scaling efficiency 1 -> 2 ranks:   wall {wall('weak', 1) / wall('weak', 2):.1%}, "
       f"busiest rank's CPU {t('weak', 1) / t('weak', 2):.1%}")
 print(f"strong scaling efficiency 1 -> 2 ranks: wall {wall('strong', 1) / (2 * wall('weak', 2)):.1%}, "

@@ -24,7 +24,6 @@ constexpr char kMagic[12] = {'S', 'O', 'N', 'O', 'D', 'E', 'M', '-', 'C', 'K', '
 constexpr std::uint32_t kByteOrder = 0x01020304u;
 constexpr std::size_t kHeaderSize = 40, kTrailerSize = 4;
 
-
 template <class T>
 T load_at(const std::string& bytes, std::size_t offset) {
   T v;
