@@ -139,6 +139,9 @@ std::string write_pieces(MPI_File fh, const std::vector<FilePiece>& pieces) {
 }  // namespace
 
 // Collective (MPI-IO; file errors return codes by default): open, size, each rank's pieces, sync.
+// After a failed write every rank still reaches the collective sync and close. MPI_File_open is
+// collective too: a rank whose open fails while the others' succeed (not one file system) is not
+// handled.
 std::string MpiComm::write_file(const std::string& path, std::uint64_t file_bytes, const std::vector<FilePiece>& pieces) {
   MPI_File fh = MPI_FILE_NULL;
   std::string error;

@@ -101,7 +101,8 @@ void write_rank_checkpoint(const fs::path& file, const Simulation& sim, VerletCe
   std::vector<std::size_t> counts;
   const std::vector<char> all = comm.gather(crcs, counts);
   std::uint32_t crc = 0;
-  const std::uint64_t tail_at = head_bytes + entry_bytes, size = tail_at + frame.tail.size() + sizeof crc;
+  const std::uint64_t tail_at = head_bytes + entry_bytes;
+  const std::uint64_t size = tail_at + frame.tail.size() + sizeof crc;  // on rank 0, which alone has the tail
   if (comm.root()) {
     std::vector<PieceCrc> every(all.size() / sizeof(PieceCrc));
     std::memcpy(every.data(), all.data(), every.size() * sizeof(PieceCrc));
@@ -113,7 +114,7 @@ void write_rank_checkpoint(const fs::path& file, const Simulation& sim, VerletCe
   throw_if_root_failed(comm, error);
 
   const fs::path tmp = file.string() + ".tmp";
-  std::string failure = comm.write_file(tmp.string(), comm.sum(comm.root() ? size : 0), pieces);
+  std::string failure = comm.write_file(tmp.string(), comm.sum(comm.root() ? size : 0), pieces);  // rank 0's size
   if (comm.root()) {
     if (failure.empty() && ::rename(tmp.c_str(), file.c_str()) != 0) failure = std::string("rename: ") + std::strerror(errno);
     if (!failure.empty()) {
