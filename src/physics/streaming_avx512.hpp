@@ -1,8 +1,9 @@
 #pragma once
-// AVX-512 form of streaming_row (streaming_wake_kernel.hpp; docs/model.md 5.2): eight partners per
-// iteration, gathers for the sources' terms and the two table rows, an inline logarithm. GCC 12
-// does not vectorise the portable loop (its if-conversion gives up on this body), so without this
-// file the streaming wake runs scalar. Same formulas and masks as the portable loop; the test
+// The vector helpers of the AVX-512 form of streaming_row (streaming_row_avx512.cpp; docs/model.md
+// 5.2): an inverse square root and a reciprocal by Newton steps, an inline logarithm. Where this
+// header defines SONODEM_STREAMING_AVX512, that form replaces the portable loop of
+// streaming_wake_kernel.cpp: GCC 12 does not vectorise the portable loop (its if-conversion gives
+// up on this body), which then runs scalar. Same formulas and masks in both; the test
 // StreamingKernel.RowKernelMatchesPairForm covers whichever is compiled.
 #if defined(__AVX512F__) && defined(__AVX512DQ__) && !defined(SONODEM_NO_AVX512)
 #define SONODEM_STREAMING_AVX512 1
