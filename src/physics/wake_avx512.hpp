@@ -73,14 +73,27 @@ struct alignas(64) WakeBatch {
 };
 inline constexpr int kWakeChunk = 8;  // batches per pass: 64 partners, 6 KB (stays in L1)
 
+// What the first pass needs of the list's packing, set once per row.
+struct WakeRowConstants {
+  __m512d table;  // the list's shifts [m]
+  __m512i field_mask;
+  __m128i at_x, at_y, at_z;
+  bool small;
+  explicit WakeRowConstants(const PackedEntries& e)
+      : table(_mm512_loadu_pd(e.shift_of)), field_mask(_mm512_set1_epi64(e.field_mask)),
+        at_x(_mm_cvtsi32_si128(e.image_shift)), at_y(_mm_cvtsi32_si128(e.image_shift + e.image_bits)),
+        at_z(_mm_cvtsi32_si128(e.image_shift + 2 * e.image_bits)), small(e.image_bits <= 3) {}
+};
+
 // Pass one for partners q .. q+7: geometry up to the exponent. Returns the lanes inside r_c.
-inline __mmask8 wake_geometry(const double* __restrict rec, const PackedEntries& e, __m512d vxi, __m512d vyi,
-                              __m512d vzi, std::int64_t q, std::int64_t ke, __m512d vrc2, WakeBatch& b) {
-  const __m512d table = _mm512_loadu_pd(e.shift_of), one = _mm512_set1_pd(1.0), zero = _mm512_setzero_pd();
-  const bool small = e.image_bits <= 3;
-  const __m512i field_mask = _mm512_set1_epi64(e.field_mask);
-  const __m128i at_x = _mm_cvtsi32_si128(e.image_shift), at_y = _mm_cvtsi32_si128(e.image_shift + e.image_bits),
-                at_z = _mm_cvtsi32_si128(e.image_shift + 2 * e.image_bits);
+inline __mmask8 wake_geometry(const double* __restrict rec, const PackedEntries& e, const WakeRowConstants& k,
+                              __m512d vxi, __m512d vyi, __m512d vzi, std::int64_t q, std::int64_t ke, __m512d vrc2,
+                              WakeBatch& b) {
+  const __m512d one = _mm512_set1_pd(1.0), zero = _mm512_setzero_pd();
+  const __m512d table = k.table;
+  const bool small = k.small;
+  const __m512i field_mask = k.field_mask;
+  const __m128i at_x = k.at_x, at_y = k.at_y, at_z = k.at_z;
   __m512d r[8];
   for (int k = 0; k < 8; ++k) r[k] = _mm512_load_pd(rec + 8 * static_cast<std::size_t>(e.word[q + k] & e.index_mask));
   transpose8(r);  // r[0..7] = x, y, z, e_Ux, e_Uy, e_Uz, k, A0
@@ -136,12 +149,13 @@ inline std::uint64_t wake_row(const double* __restrict rec, const PackedEntries&
   const __m512d vxi = _mm512_set1_pd(xi), vyi = _mm512_set1_pd(yi), vzi = _mm512_set1_pd(zi), vrc2 = _mm512_set1_pd(rc2);
   __m512d sum[3] = {_mm512_setzero_pd(), _mm512_setzero_pd(), _mm512_setzero_pd()};
   std::uint64_t count = 0;
+  const WakeRowConstants constants(e);
   WakeBatch batch[kWakeChunk];
   __mmask8 inside[kWakeChunk];
   for (std::int64_t q0 = kb; q0 < ke; q0 += 8 * kWakeChunk) {
     int batches = 0;
     for (std::int64_t q = q0; q < ke && batches < kWakeChunk; q += 8, ++batches)
-      inside[batches] = wake_geometry(rec, e, vxi, vyi, vzi, q, ke, vrc2, batch[batches]);
+      inside[batches] = wake_geometry(rec, e, constants, vxi, vyi, vzi, q, ke, vrc2, batch[batches]);
     for (int j = 0; j < batches; ++j) {
       if (inside[j] == 0) continue;
       wake_field(batch[j], sigma, sum);
