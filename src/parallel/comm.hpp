@@ -17,6 +17,12 @@ struct FilePiece {
   std::uint64_t bytes = 0;
 };
 
+// A byte range of this process's memory (Comm::share_regions).
+struct Region {
+  void* data = nullptr;
+  std::size_t bytes = 0;
+};
+
 // One process's write_file: creates or truncates `path`, writes the pieces with pwrite, fsyncs.
 // Returns "" or what failed first ("write: No space left on device"); the file is then incomplete.
 std::string write_file_posix(const std::string& path, const std::vector<FilePiece>& pieces);
@@ -28,11 +34,10 @@ class Comm {
   virtual int size() const = 0;
   // Every rank's bytes, concatenated in rank order, on every rank; counts[r] = bytes of rank r.
   virtual std::vector<char> allgather(const std::vector<char>& mine, std::vector<std::size_t>& counts) = 0;
-  // As allgather when every rank already knows the counts (one collective call instead of two),
-  // of `bytes` bytes at `mine`, into the first sum(counts) bytes of out. out only grows, so that
-  // its storage is neither reallocated nor zeroed from call to call (up to 100 MB per call).
-  virtual void allgather_known(const char* mine, std::size_t bytes, const std::vector<std::size_t>& counts,
-                               std::vector<char>& out) = 0;
+  // Rank r's regions by_rank[r], copied from rank r into the same regions of every other rank, in
+  // place: no send or receive buffers (the arrays shared are up to Q x 24 bytes per particle).
+  // Every rank passes the same layout (sizes, order), each with its own addresses.
+  virtual void share_regions(const std::vector<std::vector<Region>>& by_rank) = 0;
   // Every rank's bytes on rank 0 (empty elsewhere), as allgather.
   virtual std::vector<char> gather(const std::vector<char>& mine, std::vector<std::size_t>& counts) = 0;
   virtual std::uint64_t sum(std::uint64_t v) = 0;
@@ -60,11 +65,7 @@ class SerialComm final : public Comm {
     counts = {mine.size()};
     return mine;
   }
-  void allgather_known(const char* mine, std::size_t bytes, const std::vector<std::size_t>&,
-                       std::vector<char>& out) override {
-    if (out.size() < bytes) out.resize(bytes);
-    std::copy(mine, mine + bytes, out.begin());
-  }
+  void share_regions(const std::vector<std::vector<Region>>&) override {}
   std::vector<char> gather(const std::vector<char>& mine, std::vector<std::size_t>& counts) override {
     return allgather(mine, counts);
   }

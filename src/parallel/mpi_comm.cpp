@@ -42,21 +42,64 @@ std::vector<char> MpiComm::allgather(const std::vector<char>& mine, std::vector<
   MPI_Allgather(&my_count, 1, MPI_UINT64_T, all.data(), 1, MPI_UINT64_T, comm_);
   counts.assign(all.begin(), all.end());
   bytes_sent += sizeof my_count * static_cast<std::uint64_t>(n - 1);
-  std::vector<char> out;
-  allgather_known(mine.data(), mine.size(), counts, out);
-  out.resize(std::accumulate(counts.begin(), counts.end(), std::size_t{0}));
+  const auto c = as_ints(counts);
+  const auto d = offsets(c);
+  std::vector<char> out(static_cast<std::size_t>(d.back() + c.back()));
+  if (out.empty()) return out;  // nothing to send anywhere (contact searches, mostly)
+  MPI_Allgatherv(mine.data(), static_cast<int>(mine.size()), MPI_BYTE, out.data(), c.data(), d.data(), MPI_BYTE, comm_);
+  bytes_sent += mine.size() * static_cast<std::uint64_t>(n - 1);
   return out;
 }
 
-void MpiComm::allgather_known(const char* mine, std::size_t bytes, const std::vector<std::size_t>& counts,
-                              std::vector<char>& out) {
-  const auto c = as_ints(counts);
-  const auto d = offsets(c);
-  const auto total = static_cast<std::size_t>(d.back() + c.back());
-  if (total == 0) return;  // nothing to send anywhere (contact searches, mostly)
-  if (out.size() < total) out.resize(total);
-  MPI_Allgatherv(mine, static_cast<int>(bytes), MPI_BYTE, out.data(), c.data(), d.data(), MPI_BYTE, comm_);
-  bytes_sent += bytes * static_cast<std::uint64_t>(size() - 1);
+namespace {
+// MPI counts are ints: regions are described in chunks of at most 1 GiB.
+constexpr std::size_t kChunkBytes = std::size_t{1} << 30;
+
+// The regions as one datatype of absolute addresses (used with MPI_BOTTOM); MPI_DATATYPE_NULL
+// when they hold no bytes.
+MPI_Datatype regions_type(const std::vector<Region>& regions, std::uint64_t& bytes) {
+  std::vector<int> lengths;
+  std::vector<MPI_Aint> addresses;
+  bytes = 0;
+  for (const Region& g : regions)
+    for (std::size_t done = 0; done < g.bytes;) {
+      const std::size_t part = std::min(kChunkBytes, g.bytes - done);
+      MPI_Aint address = 0;
+      MPI_Get_address(static_cast<char*>(g.data) + done, &address);
+      lengths.push_back(static_cast<int>(part));
+      addresses.push_back(address);
+      done += part;
+      bytes += part;
+    }
+  if (lengths.empty()) return MPI_DATATYPE_NULL;
+  MPI_Datatype type = MPI_DATATYPE_NULL;
+  MPI_Type_create_hindexed(static_cast<int>(lengths.size()), lengths.data(), addresses.data(), MPI_BYTE, &type);
+  MPI_Type_commit(&type);
+  return type;
+}
+}  // namespace
+
+// One non-blocking broadcast per rank with regions, each of a derived datatype over the regions
+// themselves: the library copies straight between the arrays (the gather it replaces packed into
+// a send buffer, received into a buffer of every rank's part, and unpacked: 1.5 times the shared
+// arrays in buffers, about 230 MB per rank for 4 x 10^5 particles of the averaged integrator).
+void MpiComm::share_regions(const std::vector<std::vector<Region>>& by_rank) {
+  const int n = size();
+  std::vector<MPI_Datatype> types;
+  std::vector<MPI_Request> requests;
+  types.reserve(by_rank.size());
+  requests.reserve(by_rank.size());
+  for (int r = 0; r < n && static_cast<std::size_t>(r) < by_rank.size(); ++r) {
+    std::uint64_t bytes = 0;
+    const MPI_Datatype type = regions_type(by_rank[static_cast<std::size_t>(r)], bytes);
+    if (type == MPI_DATATYPE_NULL) continue;  // the same on every rank: the layout is shared
+    types.push_back(type);
+    requests.push_back(MPI_REQUEST_NULL);
+    MPI_Ibcast(MPI_BOTTOM, 1, type, r, comm_, &requests.back());
+    if (r == rank()) bytes_sent += bytes * static_cast<std::uint64_t>(n - 1);
+  }
+  MPI_Waitall(static_cast<int>(requests.size()), requests.data(), MPI_STATUSES_IGNORE);
+  for (MPI_Datatype& t : types) MPI_Type_free(&t);
 }
 
 std::vector<char> MpiComm::gather(const std::vector<char>& mine, std::vector<std::size_t>& counts) {

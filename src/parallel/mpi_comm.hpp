@@ -15,8 +15,7 @@ class MpiComm final : public Comm {
   int size() const override;
   std::vector<char> allgather(const std::vector<char>& mine, std::vector<std::size_t>& counts) override;
   std::vector<char> gather(const std::vector<char>& mine, std::vector<std::size_t>& counts) override;
-  void allgather_known(const char* mine, std::size_t bytes, const std::vector<std::size_t>& counts,
-                       std::vector<char>& out) override;
+  void share_regions(const std::vector<std::vector<Region>>& by_rank) override;
   std::uint64_t sum(std::uint64_t v) override;
   int max(int v) override;
   double min(double v) override;

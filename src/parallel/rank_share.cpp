@@ -1,7 +1,6 @@
 #include "parallel/rank_share.hpp"
 
 #include <algorithm>
-#include <cstring>
 
 namespace sonodem {
 
@@ -26,47 +25,17 @@ RankShare::RankShare(Comm& comm, const Domain& domain, VerletCellStrategy& strat
 
 void RankShare::share_blocks(std::span<const SharedColumn> columns, const std::vector<int>& owner) {
   if (comm_.size() == 1) return;
-  const int me = comm_.rank();
-  const std::size_t ranks = static_cast<std::size_t>(comm_.size());
   // The owners' index ranges (particles are sorted by cell, so a brick's particles come in long
-  // runs), and every rank's block count: every rank knows every owner, so the sizes need no
-  // exchange.
+  // runs): every rank knows every owner, so every rank builds the same layout and nothing but the
+  // blocks themselves is exchanged.
   owner_runs(owner, runs_);
-  std::vector<std::size_t> owned(ranks, 0);
-  for (const OwnerRun& run : runs_) owned[static_cast<std::size_t>(run.rank)] += run.end - run.begin;
-  // Each rank's part: column by column, its blocks in increasing index order.
-  std::size_t row = 0;  // bytes per block, all columns
-  for (const SharedColumn& c : columns) row += c.bytes;
-  std::vector<std::size_t> counts(ranks), start(ranks);
-  for (std::size_t r = 0, at = 0; r < ranks; ++r) {
-    counts[r] = owned[r] * row;
-    start[r] = at;
-    at += counts[r];
-  }
-  const std::size_t mine = counts[static_cast<std::size_t>(me)];
-  if (send_.size() < mine) send_.resize(mine);  // grows only: no zeroing from call to call
-  char* out = send_.data();
+  regions_.resize(static_cast<std::size_t>(comm_.size()));
+  for (std::vector<Region>& r : regions_) r.clear();
   for (const SharedColumn& c : columns)
     for (const OwnerRun& run : runs_)
-      if (run.rank == me) {
-        const std::size_t bytes = (run.end - run.begin) * c.bytes;
-        std::memcpy(out, static_cast<const char*>(c.data) + run.begin * c.bytes, bytes);
-        out += bytes;
-      }
-  comm_.allgather_known(send_.data(), mine, counts, recv_);
-  std::vector<std::size_t> taken(ranks, 0);  // blocks of each rank's part read so far
-  for (const OwnerRun& run : runs_) {
-    const auto r = static_cast<std::size_t>(run.rank);
-    if (run.rank != me) {
-      std::size_t column_start = start[r];
-      for (const SharedColumn& c : columns) {
-        std::memcpy(static_cast<char*>(c.data) + run.begin * c.bytes, recv_.data() + column_start + taken[r] * c.bytes,
-                    (run.end - run.begin) * c.bytes);
-        column_start += owned[r] * c.bytes;
-      }
-    }
-    taken[r] += run.end - run.begin;
-  }
+      regions_[static_cast<std::size_t>(run.rank)].push_back(
+          {static_cast<char*>(c.data) + run.begin * c.bytes, (run.end - run.begin) * c.bytes});
+  comm_.share_regions(regions_);
 }
 
 void RankShare::share_pairs(std::vector<ContactPair>& pairs) {

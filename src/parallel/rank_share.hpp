@@ -6,7 +6,7 @@
 // at the last list build, which also computes its rates (and, where the integrator allows, advances
 // it). Each row is computed exactly as in one process, in the same partner order, so the results
 // do not depend on the rank count; what the owners computed (rates, states, paths) and the contact
-// pairs are then gathered onto every rank (one MPI_Allgatherv each).
+// pairs are then copied onto every rank (in place: Comm::share_regions; the pairs by MPI_Allgatherv).
 #include "core/neighbours.hpp"
 #include "core/verlet_list.hpp"
 #include "core/work_share.hpp"
@@ -42,7 +42,8 @@ class RankShare final : public WorkShare {
   Domain domain_;
   VerletCellStrategy& strategy_;
   std::vector<OwnerRun> runs_;
-  std::vector<char> send_, recv_;
+  std::vector<std::vector<Region>> regions_;  // share_blocks: each rank's blocks
+  std::vector<char> send_;                    // share_pairs
 };
 
 // Collective: every rank's contact candidates, sorted and unique, on rank 0 (empty elsewhere).
