@@ -7,10 +7,10 @@
 #include <cerrno>
 #include <cstring>
 #include <fstream>
+#include <functional>
 #include <sstream>
 
 #include "core/serialize.hpp"
-#include "parallel/comm.hpp"
 
 namespace sonodem {
 
@@ -112,8 +112,8 @@ std::string verified_file(const fs::path& file, std::uint64_t case_hash) {
 }
 }  // namespace
 
-std::uint32_t checkpoint_crc(const char* data, std::size_t n) {
-  uLong crc = ::crc32(0L, Z_NULL, 0);
+std::uint32_t checkpoint_crc(const char* data, std::size_t n, std::uint32_t before) {
+  uLong crc = before;
   while (n > 0) {  // zlib takes uInt lengths
     const auto chunk = static_cast<uInt>(std::min<std::size_t>(n, 1u << 30));
     crc = ::crc32(crc, reinterpret_cast<const Bytef*>(data), chunk);
@@ -139,36 +139,98 @@ std::uint64_t fnv1a_hash(std::string_view text) {
   return h;
 }
 
-// The entries of the list are written from the list itself: no copy of the largest structure.
+// The entries of the list are written from the list itself, head and tail as they are serialised:
+// no copy of the state.
 void write_checkpoint(const fs::path& file, const Simulation& sim, const VerletCellStrategy& strategy,
                       VolumeOutputs& outputs, std::uint64_t case_hash) {
   const NeighbourList& list = sim.neighbour_list();
   const CheckpointFrame frame = checkpoint_frame(sim, list.row_starts(), strategy, outputs, case_hash);
   const char* entries = reinterpret_cast<const char*>(list.words());
   const std::uint64_t entry_bytes = 4 * std::uint64_t{list.entries()};
-  std::uint32_t crc = checkpoint_crc(frame.head.data(), frame.head.size());
-  crc = checkpoint_crc_combine(crc, checkpoint_crc(entries, entry_bytes), entry_bytes);
-  crc = checkpoint_crc_combine(crc, checkpoint_crc(frame.tail.data(), frame.tail.size()), frame.tail.size());
-  const std::uint64_t tail_at = frame.head.size() + entry_bytes;
-  write_file_atomically(file, {{0, frame.head.data(), frame.head.size()},
-                               {frame.head.size(), entries, entry_bytes},
-                               {tail_at, frame.tail.data(), frame.tail.size()},
-                               {tail_at + frame.tail.size(), reinterpret_cast<const char*>(&crc), sizeof crc}});
+  std::uint32_t crc = checkpoint_crc_combine(frame.head_crc, checkpoint_crc(entries, entry_bytes), entry_bytes);
+  crc = checkpoint_crc_combine(crc, frame.tail_crc, frame.tail.bytes);
+  write_file_atomically(file, {frame.head,
+                               {frame.head.bytes, entries, entry_bytes, {}},
+                               frame.tail,
+                               {frame.tail.offset + frame.tail.bytes, reinterpret_cast<const char*>(&crc), sizeof crc, {}}});
 }
+
+namespace {
+// Counts what a stream writes and, unless `count_only`, takes its CRC-32, through a 64 KiB buffer.
+class CrcCounter final : public std::streambuf {
+ public:
+  explicit CrcCounter(bool count_only) : count_only_(count_only), buffer_(1 << 16) { reset(); }
+  std::uint64_t bytes() { take(); return bytes_; }
+  std::uint32_t crc() { take(); return crc_; }
+
+ protected:
+  int_type overflow(int_type c) override {
+    take();
+    if (!traits_type::eq_int_type(c, traits_type::eof())) {
+      *pptr() = traits_type::to_char_type(c);
+      pbump(1);
+    }
+    return traits_type::not_eof(c);
+  }
+  std::streamsize xsputn(const char* s, std::streamsize n) override {
+    if (static_cast<std::size_t>(n) < buffer_.size()) return std::streambuf::xsputn(s, n);
+    take();
+    add(s, static_cast<std::size_t>(n));
+    return n;
+  }
+
+ private:
+  void reset() { setp(buffer_.data(), buffer_.data() + buffer_.size()); }
+  void take() {
+    add(pbase(), static_cast<std::size_t>(pptr() - pbase()));
+    reset();
+  }
+  void add(const char* data, std::size_t n) {
+    if (!count_only_) crc_ = checkpoint_crc(data, n, crc_);
+    bytes_ += n;
+  }
+  bool count_only_;
+  std::vector<char> buffer_;
+  std::uint64_t bytes_ = 0;
+  std::uint32_t crc_ = 0;
+};
+
+struct Measured {
+  std::uint64_t bytes;
+  std::uint32_t crc;
+};
+Measured measure(const std::function<void(std::ostream&)>& produce, bool count_only) {
+  CrcCounter counter(count_only);
+  std::ostream out(&counter);
+  produce(out);
+  return {counter.bytes(), counter.crc()};
+}
+}  // namespace
 
 CheckpointFrame checkpoint_frame(const Simulation& sim, const std::vector<std::uint32_t>& start,
                                  const VerletCellStrategy& strategy, VolumeOutputs& outputs, std::uint64_t case_hash) {
-  std::ostringstream head(std::ios::binary), tail(std::ios::binary);
-  write_value(head, sim.counters());
-  save_particles(head, sim.particles());
-  sim.neighbour_list().save_head(head, start);
-  sim.neighbour_list().save_padding(tail);
-  strategy.save(tail);
-  outputs.save(tail);
-  sim.integrator().save(tail, sim);
-  CheckpointFrame frame{std::move(head).str(), std::move(tail).str()};
-  const std::uint64_t payload = frame.head.size() + 4 * std::uint64_t{start.back()} + frame.tail.size();
-  frame.head.insert(0, header_bytes(payload, case_hash));
+  const auto head_payload = [&sim, &start](std::ostream& out) {
+    write_value(out, sim.counters());
+    save_particles(out, sim.particles());
+    sim.neighbour_list().save_head(out, start);
+  };
+  std::function<void(std::ostream&)> tail = [&sim, &strategy, &outputs](std::ostream& out) {
+    sim.neighbour_list().save_padding(out);
+    strategy.save(out);
+    outputs.save(out);  // flushes the outputs: throws on a full disk, here, before any file is opened
+    sim.integrator().save(out, sim);
+  };
+  const Measured head_measured = measure(head_payload, true), tail_measured = measure(tail, false);
+  const std::uint64_t payload = head_measured.bytes + 4 * std::uint64_t{start.back()} + tail_measured.bytes;
+  CheckpointFrame frame;
+  frame.head.produce = [head_payload, header = header_bytes(payload, case_hash)](std::ostream& out) {
+    out.write(header.data(), static_cast<std::streamsize>(header.size()));
+    head_payload(out);
+  };
+  frame.head.bytes = kHeaderSize + head_measured.bytes;
+  frame.head_crc = measure(frame.head.produce, false).crc;
+  frame.tail = {frame.head.bytes + 4 * std::uint64_t{start.back()}, nullptr, tail_measured.bytes, std::move(tail)};
+  frame.tail_crc = tail_measured.crc;
   return frame;
 }
 

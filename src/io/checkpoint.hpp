@@ -14,6 +14,7 @@
 #include "core/verlet_list.hpp"
 #include "io/case_def.hpp"
 #include "io/volume_outputs.hpp"
+#include "parallel/comm.hpp"
 
 namespace sonodem {
 
@@ -41,15 +42,21 @@ void read_checkpoint(const std::filesystem::path& file, Simulation& sim, VerletC
 
 // The file of write_checkpoint in parts, for writers that place the neighbour list's entries
 // themselves (the ranks of an MPI run, src/parallel/rank_checkpoint.cpp): `head` (the file header
-// and the payload up to the entries, for `start`, the row starts of the whole list), then
-// 4 start.back() bytes of entries, then `tail` (the rest of the payload), then the CRC-32 of all of
-// it (checkpoint_crc, combined over the parts with checkpoint_crc_combine).
+// and the payload up to the entries, for `start`, the row starts of the whole list) at offset 0,
+// then 4 start.back() bytes of entries, then `tail` (the rest of the payload), then the CRC-32 of
+// all of it (checkpoint_crc, combined over the parts with checkpoint_crc_combine). Head and tail
+// are produced pieces: their sizes and CRCs come from serialising them once here, and their bytes
+// from serialising them again as the file is written, so that no copy of the state is held (the
+// particles and the averaged integrator's history paths are most of them: 456 bytes per particle).
+// They refer to sim, start, strategy and outputs, which must not change until the file is written.
 struct CheckpointFrame {
-  std::string head, tail;
+  FilePiece head, tail;  // tail.offset: head.bytes + the entries' bytes
+  std::uint32_t head_crc = 0, tail_crc = 0;
 };
 CheckpointFrame checkpoint_frame(const Simulation& sim, const std::vector<std::uint32_t>& start,
                                  const VerletCellStrategy& strategy, VolumeOutputs& outputs, std::uint64_t case_hash);
-std::uint32_t checkpoint_crc(const char* data, std::size_t n);
+// `before`: the CRC-32 of the bytes that precede these (it continues that CRC).
+std::uint32_t checkpoint_crc(const char* data, std::size_t n, std::uint32_t before = 0);
 // The CRC-32 of A followed by B from those of A and B (B's length in bytes).
 std::uint32_t checkpoint_crc_combine(std::uint32_t a, std::uint32_t b, std::uint64_t b_bytes);
 // "cannot write checkpoint 'FILE' (WHAT): ...; the previous checkpoint is kept" for a failure

@@ -4,18 +4,29 @@
 // only in the MPI build). Every call is collective over the ranks of the communicator.
 #include <algorithm>
 #include <cstdint>
+#include <functional>
 #include <memory>
+#include <ostream>
 #include <string>
 #include <vector>
 
 namespace sonodem {
 
-// A part of a file that one rank writes (Comm::write_file).
+// A part of a file that one rank writes (Comm::write_file): `bytes` bytes at `data`, or, where
+// `produce` is set, the `bytes` bytes it writes to a stream (a serialisation), passed on to the
+// file in chunks of at most 1 MiB as they come, so that they are never held whole.
 struct FilePiece {
   std::uint64_t offset = 0;  // [bytes] from the start of the file
   const char* data = nullptr;
   std::uint64_t bytes = 0;
+  std::function<void(std::ostream&)> produce;
 };
+
+// Writes `n` bytes at file offset `offset`; returns "" or the failure ("write: ...").
+using FileSink = std::function<std::string(std::uint64_t offset, const char* data, std::size_t n)>;
+// One piece through `sink` (produced, or from its data). Returns "" or the failure: the sink's,
+// an exception of `produce` ("serialise: ..."), or a produced length other than `bytes`.
+std::string write_piece(const FilePiece& piece, const FileSink& sink);
 
 // A byte range of this process's memory (Comm::share_regions).
 struct Region {

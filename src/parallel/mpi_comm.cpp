@@ -164,19 +164,24 @@ std::string mpi_failure(const char* what, int code) {
 
 // This rank's pieces, in chunks of at most 1 GiB (MPI counts are ints). Returns "" or the failure.
 std::string write_pieces(MPI_File fh, const std::vector<FilePiece>& pieces) {
-  constexpr std::uint64_t kChunk = std::uint64_t{1} << 30;
-  for (const FilePiece& piece : pieces)
-    for (std::uint64_t done = 0; done < piece.bytes;) {
-      const auto n = static_cast<int>(std::min(kChunk, piece.bytes - done));
+  const FileSink sink = [fh](std::uint64_t offset, const char* data, std::size_t bytes) -> std::string {
+    for (std::size_t done = 0; done < bytes;) {
+      const auto n = static_cast<int>(std::min(kChunkBytes, bytes - done));
       MPI_Status status;
-      const int rc = MPI_File_write_at(fh, static_cast<MPI_Offset>(piece.offset + done),
-                                       const_cast<char*>(piece.data + done), n, MPI_BYTE, &status);
+      const int rc = MPI_File_write_at(fh, static_cast<MPI_Offset>(offset + done), const_cast<char*>(data + done), n,
+                                       MPI_BYTE, &status);
       if (rc != MPI_SUCCESS) return mpi_failure("write", rc);
       int written = 0;
       MPI_Get_count(&status, MPI_BYTE, &written);
       if (written != n) return "write: " + std::to_string(written) + " of " + std::to_string(n) + " bytes written";
-      done += static_cast<std::uint64_t>(n);
+      done += static_cast<std::size_t>(n);
     }
+    return {};
+  };
+  for (const FilePiece& piece : pieces) {
+    std::string failure = write_piece(piece, sink);
+    if (!failure.empty()) return failure;
+  }
   return {};
 }
 }  // namespace

@@ -38,16 +38,35 @@ struct PieceCrc {
 std::uint32_t whole_crc(const CheckpointFrame& frame, std::vector<PieceCrc> pieces, std::uint64_t entry_bytes,
                         std::string& error) {
   std::sort(pieces.begin(), pieces.end(), [](const PieceCrc& a, const PieceCrc& b) { return a.offset < b.offset; });
-  std::uint32_t crc = checkpoint_crc(frame.head.data(), frame.head.size());
-  std::uint64_t at = frame.head.size();
+  std::uint32_t crc = frame.head_crc;
+  std::uint64_t at = frame.head.bytes;
   for (const PieceCrc& p : pieces) {
     if (p.offset != at) error = "internal error: the ranks' neighbour-list entries do not tile the checkpoint";
     crc = checkpoint_crc_combine(crc, p.crc, p.bytes);
     at += p.bytes;
   }
-  if (at != frame.head.size() + entry_bytes) error = "internal error: neighbour-list entries missing from the checkpoint";
-  return checkpoint_crc_combine(crc, checkpoint_crc(frame.tail.data(), frame.tail.size()), frame.tail.size());
+  if (at != frame.head.bytes + entry_bytes) error = "internal error: neighbour-list entries missing from the checkpoint";
+  return checkpoint_crc_combine(crc, frame.tail_crc, frame.tail.bytes);
 }
+
+// Rank 0's strategy with every rank's contact candidates, while it lives: the head and tail
+// rank 0 writes are serialised from it.
+class ContactsOnRoot {
+ public:
+  ContactsOnRoot(Comm& comm, VerletCellStrategy& strategy) : strategy_(strategy), all_(gather_contacts(comm, strategy)) {
+    if (comm.root()) std::swap(all_, strategy_.mutable_contacts()), swapped_ = true;
+  }
+  ~ContactsOnRoot() {
+    if (swapped_) std::swap(all_, strategy_.mutable_contacts());
+  }
+  ContactsOnRoot(const ContactsOnRoot&) = delete;
+  ContactsOnRoot& operator=(const ContactsOnRoot&) = delete;
+
+ private:
+  VerletCellStrategy& strategy_;
+  std::vector<ContactPair> all_;
+  bool swapped_ = false;
+};
 
 // Rank 0's message on every rank; throws it when it is not empty.
 void throw_if_root_failed(Comm& comm, std::string error) {
@@ -66,7 +85,7 @@ std::vector<FilePiece> entry_pieces(const NeighbourList& list, const std::vector
     const std::uint64_t entries = start[run.end] - start[run.begin];
     if (run.rank != rank || entries == 0) continue;
     pieces.push_back({head_bytes + 4 * std::uint64_t{start[run.begin]},
-                      reinterpret_cast<const char*>(list.words() + list.begin(run.begin)), 4 * entries});
+                      reinterpret_cast<const char*>(list.words() + list.begin(run.begin)), 4 * entries, {}});
   }
   return pieces;
 }
@@ -80,20 +99,18 @@ void write_rank_checkpoint(const fs::path& file, const Simulation& sim, VerletCe
   const std::uint64_t entry_bytes = 4 * std::uint64_t{start.back()};
 
   // Rank 0: the head and tail, with every rank's contact candidates in the strategy's block.
-  std::vector<ContactPair> contacts = gather_contacts(comm, strategy);
+  const ContactsOnRoot contacts(comm, strategy);
   CheckpointFrame frame;
   std::string error;
   if (comm.root()) {
-    std::swap(contacts, strategy.mutable_contacts());
     try {
       frame = checkpoint_frame(sim, start, strategy, outputs, case_hash);
     } catch (const std::exception& e) {  // the outputs cannot be flushed (a full disk)
       error = e.what();
     }
-    std::swap(contacts, strategy.mutable_contacts());
   }
   throw_if_root_failed(comm, error);
-  const std::uint64_t head_bytes = comm.sum(comm.root() ? frame.head.size() : 0);
+  const std::uint64_t head_bytes = comm.sum(comm.root() ? frame.head.bytes : 0);
 
   std::vector<FilePiece> pieces = entry_pieces(list, strategy.owners(), comm.rank(), start, head_bytes);
   std::vector<char> crcs;
@@ -102,14 +119,14 @@ void write_rank_checkpoint(const fs::path& file, const Simulation& sim, VerletCe
   const std::vector<char> all = comm.gather(crcs, counts);
   std::uint32_t crc = 0;
   const std::uint64_t tail_at = head_bytes + entry_bytes;
-  const std::uint64_t size = tail_at + frame.tail.size() + sizeof crc;  // on rank 0, which alone has the tail
+  const std::uint64_t size = tail_at + frame.tail.bytes + sizeof crc;  // on rank 0, which alone has the tail
   if (comm.root()) {
     std::vector<PieceCrc> every(all.size() / sizeof(PieceCrc));
     std::memcpy(every.data(), all.data(), every.size() * sizeof(PieceCrc));
     crc = whole_crc(frame, std::move(every), entry_bytes, error);
-    pieces.push_back({0, frame.head.data(), frame.head.size()});
-    pieces.push_back({tail_at, frame.tail.data(), frame.tail.size()});
-    pieces.push_back({tail_at + frame.tail.size(), reinterpret_cast<const char*>(&crc), sizeof crc});
+    pieces.push_back(frame.head);
+    pieces.push_back(frame.tail);
+    pieces.push_back({tail_at + frame.tail.bytes, reinterpret_cast<const char*>(&crc), sizeof crc, {}});
   }
   throw_if_root_failed(comm, error);
 

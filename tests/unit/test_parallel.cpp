@@ -236,3 +236,43 @@ TEST(Ensemble, SummaryHasMeanAndSampleSpread) {
   EXPECT_EQ(second, ",0.5,3,0.8,0.1,0.7,0.9");
   std::filesystem::remove_all(dir);
 }
+
+// Comm::write_file's produced pieces (checkpoint head and tail, serialised as they are written):
+// the bytes land at the piece's offset in order, a block of 1 MiB or more goes out uncopied, and
+// a failing sink, a throwing serialiser or a wrong length is reported.
+TEST(FilePiece, ProducedPieceIsWrittenInChunksAtItsOffset) {
+  const std::vector<double> big((3u << 20) / sizeof(double), 0.25);  // 3 MiB
+  const auto produce = [&big](std::ostream& out) {
+    for (int k = 0; k < 100000; ++k) out.write(reinterpret_cast<const char*>(&k), sizeof k);  // 400 kB, buffered
+    out.write(reinterpret_cast<const char*>(big.data()), static_cast<std::streamsize>(big.size() * sizeof(double)));
+    out.put('!');
+  };
+  std::ostringstream expected_stream(std::ios::binary);
+  produce(expected_stream);
+  const std::string expected = expected_stream.str();
+
+  const std::uint64_t at = 40;
+  std::string file(at, 'h');
+  bool big_uncopied = false;
+  const FileSink sink = [&](std::uint64_t offset, const char* data, std::size_t n) -> std::string {
+    if (offset != file.size()) return "write: not in order";
+    big_uncopied = big_uncopied || data == reinterpret_cast<const char*>(big.data());
+    file.append(data, n);
+    return {};
+  };
+  EXPECT_EQ(write_piece({at, nullptr, expected.size(), produce}, sink), "");
+  EXPECT_EQ(file.substr(at), expected);
+  EXPECT_TRUE(big_uncopied);
+
+  EXPECT_NE(write_piece({0, nullptr, expected.size() + 1, produce}, [](auto, auto, auto) { return std::string(); })
+                .find("bytes produced"),
+            std::string::npos);
+  int calls = 0;
+  EXPECT_EQ(write_piece({0, nullptr, expected.size(), produce},
+                        [&calls](auto, auto, auto) { return ++calls, std::string("write: No space left on device"); }),
+            "write: No space left on device");
+  EXPECT_EQ(calls, 1);  // nothing more is written after the first failure
+  EXPECT_EQ(write_piece({0, nullptr, 1, [](std::ostream&) { throw std::runtime_error("disk full"); }},
+                        [](auto, auto, auto) { return std::string(); }),
+            "serialise: disk full");
+}
