@@ -175,7 +175,9 @@ void NeighbourList::save_padding(std::ostream& out) const {
   for (std::uint32_t k = 0; k < kPadding; ++k) write_value(out, encode(0, 0, 0, 0));  // as finish()
 }
 
-void NeighbourList::load(std::istream& in) {
+void NeighbourList::load(std::istream& in) { load_entries(in, load_head(in), {}); }
+
+std::uint64_t NeighbourList::load_head(std::istream& in) {
   double edge = 0.0;
   std::int32_t bits = 0;
   read_value(in, edge);
@@ -184,8 +186,45 @@ void NeighbourList::load(std::istream& in) {
   edge_ = edge;
   set_bits(bits);
   read_vector(in, start_);
-  read_vector(in, word_);
-  if (start_.empty() || word_.size() < start_.back()) throw std::runtime_error("checkpoint is corrupt");
+  std::uint64_t words = 0;
+  read_value(in, words);
+  if (start_.empty() || words < start_.back() || words > (std::uint64_t{1} << 34))
+    throw std::runtime_error("checkpoint is corrupt");
+  return words;
+}
+
+void NeighbourList::load_entries(std::istream& in, std::uint64_t words, const std::vector<char>& keep) {
+  const auto read_words = [&in](std::uint32_t* to, std::uint64_t n) {
+    if (n && !in.read(reinterpret_cast<char*>(to), static_cast<std::streamsize>(4 * n)))
+      throw std::runtime_error("checkpoint is truncated");
+  };
+  if (keep.empty()) {
+    word_.resize(words);
+    read_words(word_.data(), words);
+    return;
+  }
+  if (keep.size() != particles()) throw std::runtime_error("checkpoint is corrupt");
+  const std::streamoff at = in.tellg();
+  std::uint64_t kept = 0;
+  for (std::size_t i = 0; i < keep.size(); ++i) kept += keep[i] ? start_[i + 1] - start_[i] : 0;
+  std::vector<std::uint32_t>().swap(word_);
+  word_.reserve(kept + kPadding);  // exactly: growing would double it (the list is most of a rank's memory)
+  std::vector<std::uint32_t> start{0};
+  for (std::size_t i = 0; i < keep.size();) {
+    std::size_t j = i;
+    while (j < keep.size() && (keep[j] != 0) == (keep[i] != 0)) ++j;
+    for (std::size_t k = i; k < j; ++k) start.push_back(start.back() + (keep[i] ? start_[k + 1] - start_[k] : 0));
+    if (keep[i]) {  // rows i .. j-1, one read
+      const std::size_t from = word_.size();
+      word_.resize(from + (start_[j] - start_[i]));
+      in.seekg(at + std::streamoff{4} * start_[i]);
+      read_words(word_.data() + from, start_[j] - start_[i]);
+    }
+    i = j;
+  }
+  in.seekg(at + std::streamoff{4} * static_cast<std::streamoff>(words));
+  start_ = std::move(start);
+  finish();
 }
 
 }  // namespace sonodem

@@ -102,7 +102,13 @@ class NeighbourList {
   void sources(std::vector<std::uint32_t>& out) const;
 
   void save(std::ostream& out) const;
-  void load(std::istream& in);
+  void load(std::istream& in);  // load_head, then every row's entries
+  // load() in two steps, so that a process can read only its own rows (resuming under MPI):
+  // load_head reads what precedes the entries and returns how many 4-byte words follow it;
+  // load_entries reads them from the stream's position: every row (keep empty) or only the rows
+  // with keep[i] != 0, the others left empty (as keep_rows), seeking over the rest.
+  std::uint64_t load_head(std::istream& in);
+  void load_entries(std::istream& in, std::uint64_t words, const std::vector<char>& keep);
   // save() of a finished list in three parts, for writers that place the entries of each rank's
   // rows themselves (src/parallel/rank_checkpoint.cpp): save_head with the row starts of the whole
   // list, then the entries of its rows in row order (4 bytes each), then save_padding.

@@ -306,13 +306,18 @@ void VerletCellStrategy::set_partition(int rank, std::function<int(const Vec3&)>
   gather_ = std::move(gather);
 }
 
-void VerletCellStrategy::localize(NeighbourList& list) {
-  if (!rank_of_) return;
-  // The owners follow from the positions at the last build, which the reference arrays hold.
+std::vector<char> VerletCellStrategy::own_rows() {
+  if (!rank_of_) return {};
   owner_.resize(ref_x_.size());
   for (std::size_t i = 0; i < owner_.size(); ++i) owner_[i] = rank_of_({ref_x_[i], ref_y_[i], ref_z_[i]});
   std::vector<char> keep(owner_.size());
   for (std::size_t i = 0; i < owner_.size(); ++i) keep[i] = owner_[i] == rank_;
+  return keep;
+}
+
+void VerletCellStrategy::localize(NeighbourList& list) {
+  const std::vector<char> keep = own_rows();
+  if (keep.empty()) return;
   if (list.particles() == keep.size()) list.keep_rows(keep);
   std::erase_if(contacts_, [&](const ContactPair& c) { return !keep[c.i]; });
 }

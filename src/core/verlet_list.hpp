@@ -53,6 +53,9 @@ class VerletCellStrategy final : public NeighbourStrategy {
   std::vector<ContactPair>& mutable_contacts() { return contacts_; }
   // Keeps only this rank's rows and contact candidates (after a load or a gathered checkpoint).
   void localize(NeighbourList& list);
+  // After a load: keep[i] = 1 for the rows of this rank's particles (owners from the positions of
+  // the last build, which the loaded reference arrays hold); empty when not partitioned.
+  std::vector<char> own_rows();
 
  private:
   bool needs_rebuild(const Particles& p) const;

@@ -64,51 +64,51 @@ std::string header_bytes(std::uint64_t payload_bytes, std::uint64_t case_hash) {
   return out.str();
 }
 
-// The bytes of a file, read once into one buffer.
-std::string file_bytes(const fs::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  std::error_code ec;
-  const auto size = fs::file_size(file, ec);
-  if (!in || ec) throw CheckpointError(fmt::format("no readable checkpoint '{}'", file.string()));
-  std::string bytes(size, '\0');
-  if (!in.read(bytes.data(), static_cast<std::streamsize>(size)))
-    throw CheckpointError(fmt::format("no readable checkpoint '{}'", file.string()));
-  return bytes;
-}
-
-// Reads a buffer in place, without the copy an istringstream makes.
-struct BufferReader : std::streambuf {
-  BufferReader(char* data, std::size_t n) { setg(data, data, data + n); }
-};
-
-// The whole file, checked: size, magic, version, byte order, CRC and case. Returns the file; its
-// payload is the kHeaderSize bytes on, up to the CRC.
-std::string verified_file(const fs::path& file, std::uint64_t case_hash) {
-  std::string bytes = file_bytes(file);
+// The file's header checked (magic, size, version, byte order, payload size) and its CRC-32
+// taken in 1 MiB reads, then the case hash: the file is never held whole. Returns the payload's
+// size in bytes; the payload is the kHeaderSize bytes on, followed by the CRC.
+std::uint64_t verified_payload(const fs::path& file, std::uint64_t case_hash) {
   const std::string name = file.string();
-  if (bytes.size() < sizeof kMagic || std::memcmp(bytes.data(), kMagic, sizeof kMagic) != 0)
+  std::error_code ec;
+  const std::uint64_t size = fs::file_size(file, ec);
+  std::ifstream in(file, std::ios::binary);
+  if (!in || ec) throw CheckpointError(fmt::format("no readable checkpoint '{}'", name));
+  std::string header(std::min<std::uint64_t>(size, kHeaderSize), '\0');
+  if (!in.read(header.data(), static_cast<std::streamsize>(header.size())))
+    throw CheckpointError(fmt::format("no readable checkpoint '{}'", name));
+  if (header.size() < sizeof kMagic || std::memcmp(header.data(), kMagic, sizeof kMagic) != 0)
     throw CheckpointError(fmt::format("'{}' is not a sonodem checkpoint", name));
-  if (bytes.size() < kHeaderSize + kTrailerSize)
-    throw CheckpointError(fmt::format("checkpoint '{}' is truncated: {} bytes", name, bytes.size()));
-  const auto version = load_at<std::uint32_t>(bytes, 12);
+  if (size < kHeaderSize + kTrailerSize)
+    throw CheckpointError(fmt::format("checkpoint '{}' is truncated: {} bytes", name, size));
+  const auto version = load_at<std::uint32_t>(header, 12);
   if (version != kCheckpointVersion) {
-    const bool v1 = bytes.compare(12, 3, "-01") == 0;
+    const bool v1 = header.compare(12, 3, "-01") == 0;
     throw CheckpointError(fmt::format("checkpoint '{}' has format version {}; this sonodem reads version {} only",
                                       name, v1 ? "1 (before checksums)" : std::to_string(version), kCheckpointVersion));
   }
-  if (load_at<std::uint32_t>(bytes, 16) != kByteOrder)
+  if (load_at<std::uint32_t>(header, 16) != kByteOrder)
     throw CheckpointError(fmt::format("checkpoint '{}' was written with another byte order", name));
-  const auto payload = load_at<std::uint64_t>(bytes, 24);
-  if (payload != bytes.size() - kHeaderSize - kTrailerSize)
+  const auto payload = load_at<std::uint64_t>(header, 24);
+  if (payload != size - kHeaderSize - kTrailerSize)
     throw CheckpointError(fmt::format("checkpoint '{}' is truncated or damaged: {} bytes, the header says {}", name,
-                                      bytes.size(), payload + kHeaderSize + kTrailerSize));
-  const std::size_t body = kHeaderSize + payload;
-  const std::uint32_t stored = load_at<std::uint32_t>(bytes, body), actual = checkpoint_crc(bytes.data(), body);
+                                      size, payload + kHeaderSize + kTrailerSize));
+  std::uint32_t actual = checkpoint_crc(header.data(), header.size());
+  std::vector<char> chunk(std::size_t{1} << 20);
+  for (std::uint64_t left = payload; left > 0;) {
+    const auto n = static_cast<std::size_t>(std::min<std::uint64_t>(left, chunk.size()));
+    if (!in.read(chunk.data(), static_cast<std::streamsize>(n)))
+      throw CheckpointError(fmt::format("no readable checkpoint '{}'", name));
+    actual = checkpoint_crc(chunk.data(), n, actual);
+    left -= n;
+  }
+  std::uint32_t stored = 0;
+  if (!in.read(reinterpret_cast<char*>(&stored), sizeof stored))
+    throw CheckpointError(fmt::format("no readable checkpoint '{}'", name));
   if (stored != actual)
     throw CheckpointError(fmt::format("checkpoint '{}' is corrupted: CRC-32 {:08x}, stored {:08x}", name, actual, stored));
-  if (load_at<std::uint64_t>(bytes, 32) != case_hash)
+  if (load_at<std::uint64_t>(header, 32) != case_hash)
     throw CheckpointError(fmt::format("checkpoint '{}' belongs to another case than the run's case.toml", name));
-  return bytes;
+  return payload;
 }
 }  // namespace
 
@@ -234,19 +234,32 @@ CheckpointFrame checkpoint_frame(const Simulation& sim, const std::vector<std::u
   return frame;
 }
 
+// Parsed from the file (after the check) through a 1 MiB stream buffer, not a copy of it. The
+// neighbour-list entries are read last, after the strategy's block has given the rows this
+// process keeps: under MPI each rank reads only its own rows' entries.
 void read_checkpoint(const fs::path& file, Simulation& sim, VerletCellStrategy& strategy, VolumeOutputs& outputs,
                      std::uint64_t case_hash) {
-  std::string bytes = verified_file(file, case_hash);
-  BufferReader payload(bytes.data() + kHeaderSize, bytes.size() - kHeaderSize - kTrailerSize);
-  std::istream in(&payload);
+  const std::uint64_t payload = verified_payload(file, case_hash);
+  std::vector<char> buffer(std::size_t{1} << 20);
+  std::ifstream in;
+  in.rdbuf()->pubsetbuf(buffer.data(), static_cast<std::streamsize>(buffer.size()));
+  in.open(file, std::ios::binary);
+  in.seekg(static_cast<std::streamoff>(kHeaderSize));
   try {
+    if (!in) throw std::runtime_error("checkpoint is truncated");
     read_value(in, sim.mutable_counters());
     load_particles(in, sim.mutable_particles());
-    sim.mutable_neighbour_list().load(in);
+    NeighbourList& list = sim.mutable_neighbour_list();
+    const std::uint64_t words = list.load_head(in);
+    const std::streamoff entries_at = in.tellg();
+    in.seekg(entries_at + std::streamoff{4} * static_cast<std::streamoff>(words));
     strategy.load(in);
     outputs.load(in);  // reads and checks the recorded file sizes; changes nothing yet
     sim.integrator().load(in, sim);  // the integrator's own block, last (empty for the resolved schemes)
-    if (in.peek() != std::char_traits<char>::eof()) throw std::runtime_error("bytes left over after the state");
+    if (!in || in.tellg() != static_cast<std::streamoff>(kHeaderSize + payload))
+      throw std::runtime_error("bytes left over after the state");
+    in.seekg(entries_at);
+    list.load_entries(in, words, strategy.own_rows());
   } catch (const ConfigError&) {  // CheckpointError, CheckpointFilesError
     throw;
   } catch (const std::exception& e) {  // a valid CRC but an inconsistent state: written by another build

@@ -143,6 +143,30 @@ TEST(RankCheckpoint, RanksPiecesTileTheEntriesOfOneProcessList) {
 // Another rank's rows are empty, so the effects compute the source terms of only the particles
 // the own rows read (NeighbourList::sources). The own rows get exactly the sums of a full
 // evaluation, even when every other particle's inputs are wrong.
+// Resuming under MPI (read_checkpoint): a rank reads only its own rows' entries from the saved
+// whole list, and gets exactly the list of its own rank's build (the rows of the others empty),
+// with the stream left after the entries.
+TEST(RankCheckpoint, ARankReadsOnlyItsOwnRowsOfTheSavedList) {
+  const OneProcess one_process(11, 500);
+  std::ostringstream saved(std::ios::binary);
+  one_process.list.save(saved);
+  saved.write("tail", 4);
+  const std::string file = saved.str();
+  const Domain d(3, OneProcess::edge);
+  for (int r = 0; r < 3; ++r) {
+    const RankPart rp(one_process, d, r);
+    std::vector<char> keep(rp.s.owners().size());
+    for (std::size_t i = 0; i < keep.size(); ++i) keep[i] = rp.s.owners()[i] == r;
+    std::istringstream in(file, std::ios::binary);
+    NeighbourList loaded;
+    const std::uint64_t words = loaded.load_head(in);
+    loaded.load_entries(in, words, keep);
+    EXPECT_EQ(loaded, rp.mine) << "rank " << r;
+    char tail[4] = {};
+    EXPECT_TRUE(in.read(tail, 4) && std::string(tail, 4) == "tail");
+  }
+}
+
 TEST(PartitionedVerlet, EffectsReadOnlyTheSourcesOfTheOwnRows) {
   const double edge = 1e-3, rc = 0.25 * edge;
   std::mt19937_64 rng(11);
