@@ -156,54 +156,20 @@ void write_checkpoint(const fs::path& file, const Simulation& sim, const VerletC
 }
 
 namespace {
-// Counts what a stream writes and, unless `count_only`, takes its CRC-32, through a 64 KiB buffer.
-class CrcCounter final : public std::streambuf {
- public:
-  explicit CrcCounter(bool count_only) : count_only_(count_only), buffer_(1 << 16) { reset(); }
-  std::uint64_t bytes() { take(); return bytes_; }
-  std::uint32_t crc() { take(); return crc_; }
-
- protected:
-  int_type overflow(int_type c) override {
-    take();
-    if (!traits_type::eq_int_type(c, traits_type::eof())) {
-      *pptr() = traits_type::to_char_type(c);
-      pbump(1);
-    }
-    return traits_type::not_eof(c);
-  }
-  std::streamsize xsputn(const char* s, std::streamsize n) override {
-    if (static_cast<std::size_t>(n) < buffer_.size()) return std::streambuf::xsputn(s, n);
-    take();
-    add(s, static_cast<std::size_t>(n));
-    return n;
-  }
-
- private:
-  void reset() { setp(buffer_.data(), buffer_.data() + buffer_.size()); }
-  void take() {
-    add(pbase(), static_cast<std::size_t>(pptr() - pbase()));
-    reset();
-  }
-  void add(const char* data, std::size_t n) {
-    if (!count_only_) crc_ = checkpoint_crc(data, n, crc_);
-    bytes_ += n;
-  }
-  bool count_only_;
-  std::vector<char> buffer_;
-  std::uint64_t bytes_ = 0;
-  std::uint32_t crc_ = 0;
-};
-
 struct Measured {
   std::uint64_t bytes;
   std::uint32_t crc;
 };
+// The size of what `produce` writes and, unless `count_only`, its CRC-32, without keeping it.
 Measured measure(const std::function<void(std::ostream&)>& produce, bool count_only) {
-  CrcCounter counter(count_only);
-  std::ostream out(&counter);
-  produce(out);
-  return {counter.bytes(), counter.crc()};
+  std::uint32_t crc = 0;
+  std::string failure;
+  const FileSink take_crc = [&crc, count_only](std::uint64_t, const char* data, std::size_t n) {
+    if (!count_only) crc = checkpoint_crc(data, n, crc);
+    return std::string();
+  };
+  const std::uint64_t bytes = stream_through(produce, 0, take_crc, failure);
+  return {bytes, crc};
 }
 }  // namespace
 

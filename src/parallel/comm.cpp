@@ -54,18 +54,28 @@ class ChunkBuffer final : public std::streambuf {
 };
 }  // namespace
 
+std::uint64_t stream_through(const std::function<void(std::ostream&)>& produce, std::uint64_t offset,
+                             const FileSink& sink, std::string& failure) {
+  ChunkBuffer buffer(offset, sink);
+  std::ostream out(&buffer);
+  produce(out);
+  buffer.flush_buffer();
+  failure = buffer.failure();
+  return buffer.written();
+}
+
 std::string write_piece(const FilePiece& piece, const FileSink& sink) {
   if (!piece.produce) return piece.bytes == 0 ? std::string() : sink(piece.offset, piece.data, piece.bytes);
-  ChunkBuffer buffer(piece.offset, sink);
-  std::ostream out(&buffer);
+  std::string failure;
+  std::uint64_t written = 0;
   try {
-    piece.produce(out);
+    written = stream_through(piece.produce, piece.offset, sink, failure);
   } catch (const std::exception& e) {
     return std::string("serialise: ") + e.what();
   }
-  if (!buffer.flush_buffer() || !buffer.failure().empty()) return buffer.failure();
-  if (buffer.written() != piece.bytes)
-    return "serialise: internal error: " + std::to_string(buffer.written()) + " bytes produced, " +
+  if (!failure.empty()) return failure;
+  if (written != piece.bytes)
+    return "serialise: internal error: " + std::to_string(written) + " bytes produced, " +
            std::to_string(piece.bytes) + " expected";
   return {};
 }

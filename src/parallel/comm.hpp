@@ -27,6 +27,11 @@ using FileSink = std::function<std::string(std::uint64_t offset, const char* dat
 // One piece through `sink` (produced, or from its data). Returns "" or the failure: the sink's,
 // an exception of `produce` ("serialise: ..."), or a produced length other than `bytes`.
 std::string write_piece(const FilePiece& piece, const FileSink& sink);
+// What `produce` writes, passed to `sink` from offset `offset` on, in chunks of at most 1 MiB
+// (writes of 1 MiB or more uncopied), until the sink fails. Returns the bytes passed on and
+// sets `failure` to the sink's first failure; exceptions of `produce` propagate.
+std::uint64_t stream_through(const std::function<void(std::ostream&)>& produce, std::uint64_t offset,
+                             const FileSink& sink, std::string& failure);
 
 // A byte range of this process's memory (Comm::share_regions).
 struct Region {
