@@ -222,7 +222,8 @@ void read_checkpoint(const fs::path& file, Simulation& sim, VerletCellStrategy& 
     strategy.load(in);
     outputs.load(in);  // reads and checks the recorded file sizes; changes nothing yet
     sim.integrator().load(in, sim);  // the integrator's own block, last (empty for the resolved schemes)
-    if (!in || in.tellg() != static_cast<std::streamoff>(kHeaderSize + payload))
+    if (!in) throw std::runtime_error("checkpoint is truncated");
+    if (in.tellg() != static_cast<std::streamoff>(kHeaderSize + payload))
       throw std::runtime_error("bytes left over after the state");
     in.seekg(entries_at);
     list.load_entries(in, words, strategy.own_rows());
