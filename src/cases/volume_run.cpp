@@ -101,7 +101,7 @@ std::unique_ptr<VolumeRun> VolumeRun::start_ranks(const CaseDef& def, const Volu
 std::unique_ptr<VolumeRun> VolumeRun::resume_ranks(const CaseDef& def, const VolumeRunOptions& opt) {
   std::unique_ptr<VolumeRun> run(new VolumeRun(def, opt));
   read_checkpoint(opt.dir / "checkpoint.bin", run->sim_, run->strategy(), *run->outputs_, fnv1a_hash(run->case_text_));
-  if (run->share_) run->strategy().localize(run->sim_.mutable_neighbour_list());
+  if (run->share_) run->strategy().keep_own_contacts();
   return run;
 }
 

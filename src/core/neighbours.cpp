@@ -97,18 +97,6 @@ void NeighbourList::remap(const std::vector<std::uint32_t>& new_index) {
   finish();
 }
 
-void NeighbourList::keep_rows(const std::vector<char>& keep) {
-  std::size_t out = 0;
-  std::vector<std::uint32_t> start{0};
-  for (std::size_t i = 0; i + 1 < start_.size(); ++i) {
-    for (std::uint32_t k = start_[i]; k < start_[i + 1] && keep[i]; ++k) word_[out++] = word_[k];
-    start.push_back(static_cast<std::uint32_t>(out));
-  }
-  word_.resize(out);
-  start_ = std::move(start);
-  finish();
-}
-
 void NeighbourList::sources(std::vector<std::uint32_t>& out) const {
   std::vector<char> read(particles(), 0);
   for (std::size_t i = 0; i < particles(); ++i) {

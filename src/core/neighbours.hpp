@@ -95,8 +95,6 @@ class NeighbourList {
   // After merges: drops removed particles (new_index == UINT32_MAX) and renumbers the rest,
   // keeping the order of the remaining entries.
   void remap(const std::vector<std::uint32_t>& new_index);
-  // Empties the rows of particles with keep[i] == 0 (another process computes them).
-  void keep_rows(const std::vector<char>& keep);
   // Every particle an evaluation over this list reads, in increasing order: the particles with a
   // non-empty row and their partners (see EffectContext::sources).
   void sources(std::vector<std::uint32_t>& out) const;
@@ -106,7 +104,7 @@ class NeighbourList {
   // load() in two steps, so that a process can read only its own rows (resuming under MPI):
   // load_head reads what precedes the entries and returns how many 4-byte words follow it;
   // load_entries reads them from the stream's position: every row (keep empty) or only the rows
-  // with keep[i] != 0, the others left empty (as keep_rows), seeking over the rest.
+  // with keep[i] != 0, the others left empty (another process computes them), seeking over the rest.
   std::uint64_t load_head(std::istream& in);
   void load_entries(std::istream& in, std::uint64_t words, const std::vector<char>& keep);
   // save() of a finished list in three parts, for writers that place the entries of each rank's

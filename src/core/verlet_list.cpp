@@ -315,11 +315,9 @@ std::vector<char> VerletCellStrategy::own_rows() {
   return keep;
 }
 
-void VerletCellStrategy::localize(NeighbourList& list) {
+void VerletCellStrategy::keep_own_contacts() {
   const std::vector<char> keep = own_rows();
-  if (keep.empty()) return;
-  if (list.particles() == keep.size()) list.keep_rows(keep);
-  std::erase_if(contacts_, [&](const ContactPair& c) { return !keep[c.i]; });
+  if (!keep.empty()) std::erase_if(contacts_, [&](const ContactPair& c) { return !keep[c.i]; });
 }
 
 }  // namespace sonodem

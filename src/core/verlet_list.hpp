@@ -51,8 +51,9 @@ class VerletCellStrategy final : public NeighbourStrategy {
   const std::vector<int>& owners() const { return owner_; }
   const std::vector<ContactPair>& contacts_list() const { return contacts_; }
   std::vector<ContactPair>& mutable_contacts() { return contacts_; }
-  // Keeps only this rank's rows and contact candidates (after a load or a gathered checkpoint).
-  void localize(NeighbourList& list);
+  // After a load: keeps only this rank's contact candidates (read_checkpoint has read only this
+  // rank's rows of the list).
+  void keep_own_contacts();
   // After a load: keep[i] = 1 for the rows of this rank's particles (owners from the positions of
   // the last build, which the loaded reference arrays hold); empty when not partitioned.
   std::vector<char> own_rows();
