@@ -73,7 +73,7 @@ Vec3 streaming_wake_velocity(const Vec3& r, const StreamingSource& s, double ome
 // appended to the pool the row kernel reads.
 const StreamingWake::Class& StreamingWake::class_of(double radius_m, double density, const EffectContext& ctx) const {
   const streaming::StreamingTable& table = *params_.table;
-  if (pool_.empty()) pool_.assign(static_cast<std::size_t>(2 * kRowModes * table.eta_points()), 0.0);
+  if (pool_.empty()) pool_.assign(static_cast<std::size_t>(kCubicFloats * table.eta_points()), 0.0f);
   const long bin = std::lround(std::log(radius_m) / kRadiusBin);
   const auto key = std::make_pair(density, bin);
   auto it = classes_.find(key);
@@ -81,7 +81,7 @@ const StreamingWake::Class& StreamingWake::class_of(double radius_m, double dens
     const double centre_m = std::exp(kRadiusBin * static_cast<double>(bin));
     const StreamingSource c = make_streaming_source(centre_m, density, ctx.gas, ctx.field, table);
     Class k{make_mean_rows(c.mean, table.eta_min(), table.eta_step()), static_cast<std::int64_t>(pool_.size())};
-    pool_.insert(pool_.end(), k.rows.data.begin(), k.rows.data.end());
+    append_cubic_rows(k.rows, pool_);
     it = classes_.emplace(key, std::move(k)).first;
   }
   return it->second;

@@ -72,7 +72,7 @@ class StreamingWake final : public Effect {
   double* aligned_records() const;
   StreamingWakeParams params_;
   mutable std::map<std::pair<double, long>, Class> classes_;  // (density, radius bin)
-  mutable std::vector<double> pool_;                          // every class's rows, after a zero class
+  mutable CubicPool pool_;                                    // every class's cubic rows, after a zero class
   mutable std::vector<Source> sources_;
   mutable std::vector<StreamingSourceTerms> terms_;
   mutable std::vector<double> records_;  // StreamingRowData::records, 8 per particle (+ alignment)

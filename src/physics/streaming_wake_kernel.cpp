@@ -30,6 +30,28 @@ MeanRows make_mean_rows(const streaming::NormalisedStreaming& ns, double eta_min
   return m;
 }
 
+// The Hermite cubic between rows k and k + 1 (values g = n (n + 1) G_n, derivatives q in eta, step
+// h) in powers of the fraction s: c0 = g0, c1 = h q0, c2 = 3 (g1 - g0) - h (2 q0 + q1), c3 = 2 (g0 - g1) + h (q0 + q1).
+void append_cubic_rows(const MeanRows& m, CubicPool& pool) {
+  static_assert(kCubicFloats == 4 * kRowModes);
+  const std::size_t start = pool.size(), w = static_cast<std::size_t>(2 * m.modes);
+  pool.resize(start + static_cast<std::size_t>(kCubicFloats) * static_cast<std::size_t>(m.rows), 0.0f);
+  if (m.modes != kRowModes) return;  // only the row kernel reads the pool
+  for (int k = 0; k + 1 < m.rows; ++k) {
+    const double* r0 = m.data.data() + w * static_cast<std::size_t>(k);
+    const double* r1 = r0 + w;
+    float* c = pool.data() + start + static_cast<std::size_t>(kCubicFloats) * static_cast<std::size_t>(k);
+    for (int e = 0; e < kRowModes; ++e) {
+      const double n = 2.0 * (e + 1), f = n * (n + 1.0);
+      const double g0 = f * r0[e], g1 = f * r1[e], q0 = f * m.h * r0[kRowModes + e], q1 = f * m.h * r1[kRowModes + e];
+      c[e] = static_cast<float>(g0);
+      c[kRowModes + e] = static_cast<float>(q0);
+      c[2 * kRowModes + e] = static_cast<float>(3.0 * (g1 - g0) - 2.0 * q0 - q1);
+      c[3 * kRowModes + e] = static_cast<float>(2.0 * (g0 - g1) + q0 + q1);
+    }
+  }
+}
+
 // docs/model.md 5.2, first-order part: T1 = rho (1 + q) E, T2 = (1 - i) rho^2 (1 + q + q^2) E,
 // E = exp(-(1 - i) rho), q = 1/((1 - i) rho) (dimensionless).
 cd FirstOrderTable::t1_exact(double rho) {
@@ -49,6 +71,12 @@ FirstOrderTable::FirstOrderTable() {
     const cd a = t1_exact(rho), b = t2_exact(rho);
     v_[4 * k] = a.real(); v_[4 * k + 1] = a.imag(); v_[4 * k + 2] = b.real(); v_[4 * k + 3] = b.imag();
   }
+  f_.assign(2 * v_.size(), 0.0f);  // the last node's steps stay 0
+  for (std::size_t k = 0; k < static_cast<std::size_t>(nodes); ++k)
+    for (std::size_t e = 0; e < 4; ++e) {
+      f_[8 * k + e] = static_cast<float>(v_[4 * k + e]);
+      if (k + 1 < static_cast<std::size_t>(nodes)) f_[8 * k + 4 + e] = static_cast<float>(v_[4 * (k + 1) + e] - v_[4 * k + e]);
+    }
 }
 
 const FirstOrderTable& FirstOrderTable::instance() {
@@ -142,13 +170,13 @@ std::uint64_t streaming_row(const StreamingRowData& d, double xi, double yi, dou
   const double* __restrict shift_of = pe.shift_of;
   const int bx = pe.image_shift, by = bx + pe.image_bits, bz = by + pe.image_bits;
   const double* __restrict rec = d.records;
-  const double* __restrict pool = d.pool;
+  const float* __restrict pool = d.pool;
   const FirstOrderTable& first = d.first != nullptr ? *d.first : FirstOrderTable::instance();
   const double* __restrict ft = first.values();
   const double fo = d.first != nullptr ? 1.0 : 0.0;  // 0: u_s alone
   const double f_low = FirstOrderTable::kEtaLow, f_inv = 1.0 / FirstOrderTable::kStep;
   const double f_top = static_cast<double>(first.nodes() - 1) - 1e-9;
-  const double rc2 = d.rc2 > 0.0 ? d.rc2 : 1e300, inv_delta = d.inv_delta, eta_min = d.eta_min, inv_h = d.inv_h, h = d.h;
+  const double rc2 = d.rc2 > 0.0 ? d.rc2 : 1e300, inv_delta = d.inv_delta, eta_min = d.eta_min, inv_h = d.inv_h;
   const double top = static_cast<double>(d.rows - 1);
   double wx = 0.0, wy = 0.0, wz = 0.0;
   std::uint64_t count = 0;
@@ -165,22 +193,21 @@ std::uint64_t streaming_row(const StreamingRowData& d, double xi, double yi, dou
     const double r2 = inside ? r2_raw : 1.0;
     const double rr = std::sqrt(r2), inv_rr = 1.0 / rr, mu = dx * inv_rr;
     const double inv_rho = inv_rr / inv_delta, inv_rho2 = inv_rho * inv_rho, eta = std::log(rr * inv_delta);
-    // Mean part: cubic Hermite between rows k and k + 1 of the source's class.
+    // Mean part: the cubic of interval k of the source's class (append_cubic_rows) and its
+    // derivative in s, by Horner's rule.
     const double x = (eta - eta_min) * inv_h;
     const bool in_mean = (x >= 0.0) & (x < top);
     const double xc = in_mean ? x : 0.0;
     const std::int64_t k = static_cast<std::int64_t>(xc);
-    const double s = xc - static_cast<double>(k), s2 = s * s, s3 = s2 * s;
-    const double h00 = 2 * s3 - 3 * s2 + 1, h10 = (s3 - 2 * s2 + s) * h, h01 = -2 * s3 + 3 * s2, h11 = (s3 - s2) * h;
-    const double d00 = (6 * s2 - 6 * s) * inv_h, d10 = 3 * s2 - 4 * s + 1, d11 = 3 * s2 - 2 * s;
-    const double* r0 = pool + static_cast<std::int64_t>(src[3]) + 2 * kRowModes * k;
-    const double* r1 = r0 + 2 * kRowModes;
-    // G_n and dG_n/deta of the four modes (written out: an inner loop would stop vectorisation).
-#define SONODEM_HERMITE(e)                                                                       \
-  const double g##e = h00 * r0[e] + h10 * r0[kRowModes + e] + h01 * r1[e] + h11 * r1[kRowModes + e]; \
-  const double gd##e = d00 * (r0[e] - r1[e]) + d10 * r0[kRowModes + e] + d11 * r1[kRowModes + e];
-    SONODEM_HERMITE(0) SONODEM_HERMITE(1) SONODEM_HERMITE(2) SONODEM_HERMITE(3)
-#undef SONODEM_HERMITE
+    const double s = xc - static_cast<double>(k);
+    const float* c = pool + static_cast<std::int64_t>(src[3]) + kCubicFloats * k;
+    // G_n and s-derivatives of the four modes (written out: an inner loop would stop vectorisation).
+#define SONODEM_CUBIC(e)                                                                  \
+  const double b2##e = c[2 * kRowModes + e] + s * c[3 * kRowModes + e], d2##e = c[3 * kRowModes + e]; \
+  const double b1##e = c[kRowModes + e] + s * b2##e, d1##e = b2##e + s * d2##e;               \
+  const double g##e = c[e] + s * b1##e, gd##e = b1##e + s * d1##e;
+    SONODEM_CUBIC(0) SONODEM_CUBIC(1) SONODEM_CUBIC(2) SONODEM_CUBIC(3)
+#undef SONODEM_CUBIC
     const double m = mu * mu;
     const double p2 = 1.5 * m - 0.5, p4 = ((35.0 * m - 30.0) * m + 3.0) * 0.125;
     const double p6 = (((231.0 * m - 315.0) * m + 105.0) * m - 5.0) * 0.0625;
@@ -188,8 +215,9 @@ std::uint64_t streaming_row(const StreamingRowData& d, double xi, double yi, dou
     const double dp2 = 3.0 * mu, dp4 = mu * (35.0 * m - 15.0) * 0.5;
     const double dp6 = mu * ((693.0 * m - 630.0) * m + 105.0) * 0.125;
     const double dp8 = mu * (((6435.0 * m - 9009.0) * m + 3465.0) * m - 315.0) * 0.0625;
-    const double sr = 6.0 * g0 * p2 + 20.0 * g1 * p4 + 42.0 * g2 * p6 + 72.0 * g3 * p8;
-    const double st = gd0 * dp2 + gd1 * dp4 + gd2 * dp6 + gd3 * dp8;
+    // The pool holds n (n + 1) G_n; d/deta = (d/ds) / h.
+    const double sr = g0 * p2 + g1 * p4 + g2 * p6 + g3 * p8;
+    const double st = (gd0 * dp2 / 6.0 + gd1 * dp4 / 20.0 + gd2 * dp6 / 42.0 + gd3 * dp8 / 72.0) * inv_h;
     const double scale = in_mean ? src[4] * inv_rho2 : 0.0;
     double u_r = scale * sr, v = -scale * st;
     // First-order part: T1, T2 linear in eta (clamped: the rho -> 0 limit below, ~0 above).

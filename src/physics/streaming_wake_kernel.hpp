@@ -1,7 +1,7 @@
 #pragma once
 // The pair kernel of the streaming wake (docs/model.md 5.2): the field of streaming_wake_velocity
 // (the reference form, streaming_wake.hpp) from tables laid out for the neighbour loop, so that a
-// pair costs a logarithm, two table rows and a few dozen multiply-adds:
+// pair costs a logarithm, one 64-byte table interval and a few dozen multiply-adds:
 // - the mean part u_s = W Re N(rho, mu): N's even modes G_n and dG_n/deta on the table's eta grid
 //   (eta = ln rho, rho = r/delta), one row per node, per source class: (density, radius bin of
 //   kRadiusBin in ln R). The class holds the normalised field of the bin's centre; W Re is the
@@ -14,8 +14,10 @@
 //   tabulated once (linear in eta, step 0.005); both tend to 1/(1 - i) as rho -> 0.
 // v = u_theta / sin(theta); the wake vector is (u_r + v mu) e_r - v e_x, as in the reference form.
 #include <complex>
+#include <cstddef>
 #include <cstdint>
 #include <map>
+#include <new>
 #include <vector>
 
 #include "core/neighbours.hpp"
@@ -37,6 +39,28 @@ struct MeanRows {
 };
 MeanRows make_mean_rows(const streaming::NormalisedStreaming& ns, double eta_min, double h);
 
+// Storage the row kernel loads whole 64-byte lines from.
+template <class T>
+struct Aligned64 {
+  using value_type = T;
+  Aligned64() = default;
+  template <class U>
+  Aligned64(const Aligned64<U>&) {}
+  T* allocate(std::size_t n) { return static_cast<T*>(::operator new(n * sizeof(T), std::align_val_t{64})); }
+  void deallocate(T* p, std::size_t) { ::operator delete(p, std::align_val_t{64}); }
+  template <class U>
+  bool operator==(const Aligned64<U>&) const { return true; }
+};
+using CubicPool = std::vector<float, Aligned64<float>>;
+
+// The row kernel's form of a class: per interval k (eta_min + k h .. + h) the cubic
+// n (n + 1) G_n(eta_min + (k + s) h) = c0 + c1 s + c2 s^2 + c3 s^3 of each mode n = 2, 4, 6, 8
+// (the Hermite cubic of rows k and k + 1), 16 floats: c0 of the four modes, then c1, c2, c3. `rows` intervals (the last one
+// zero, so that a class is 16 rows floats). Single precision: 6e-8 of the modes, against the
+// table's own 2.5 % (docs/streaming.md, "The pair kernel").
+inline constexpr int kCubicFloats = 16;
+void append_cubic_rows(const MeanRows& m, CubicPool& pool);
+
 // T1 and T2 (see above) on eta = ln rho in [kEtaLow, kEtaHigh]: 4 values per node (Re, Im of each).
 class FirstOrderTable {
  public:
@@ -48,10 +72,13 @@ class FirstOrderTable {
   static std::complex<double> t2_exact(double rho);
   static constexpr double kEtaLow = -14.0, kEtaHigh = 3.8, kStep = 0.005;
   const double* values() const { return v_.data(); }
+  // Single precision, 8 per node (32-byte aligned): T1, T2 at the node and their steps to the next.
+  const float* values_float() const { return f_.data(); }
   std::int64_t nodes() const { return static_cast<std::int64_t>(v_.size() / 4); }
 
  private:
   std::vector<double> v_;
+  std::vector<float, Aligned64<float>> f_;
 };
 
 // What one source contributes, for one evaluation (time t).
@@ -78,7 +105,7 @@ struct StreamingRowData {
   // Per source j, 64-byte aligned: x, y, z [m], its class's offset in pool (a zero class for
   // W = 0), W Re, Re alpha, Re beta, Im beta [m/s].
   const double* records = nullptr;
-  const double* pool = nullptr;  // MeanRows::data of every class, one after another
+  const float* pool = nullptr;  // append_cubic_rows of every class, one after another, 64-byte aligned
   int rows = 0;
   double eta_min = 0.0, inv_h = 1.0, h = 1.0;
   const FirstOrderTable* first = nullptr;  // null: u_s alone

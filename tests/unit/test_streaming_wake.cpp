@@ -177,14 +177,19 @@ TEST(StreamingKernel, PairKernelMatchesReferenceForm) {
   std::cout << "class error at half a bin: " << class_error / scale << " of the largest |u_s|\n";
 }
 
-// The vectorised row kernel against the scalar pair form over a list of partners of mixed
-// distances (with the cutoff masking some), both parts.
+// The vectorised row kernel against the scalar pair form, partner by partner and over a whole
+// list of mixed distances (with the cutoff masking some), both parts. The row kernel reads the
+// mean field from single-precision cubic rows (append_cubic_rows) and, in its AVX-512 form,
+// computes the field in single precision: a pair agrees to about 1e-5 of its own magnitude (u_s:
+// 8.6e-6, set by eta in single precision; with u1 1.4e-5, near the sphere where u1's terms cancel),
+// against the class error of 2e-3 and the first-order table's 1e-4 (PairKernelMatchesReferenceForm).
 TEST(StreamingKernel, RowKernelMatchesPairForm) {
   const StreamingSource s = table1_source();
   const MeanRows rows = make_mean_rows(s.mean, table().eta_min(), table().eta_step());
   ASSERT_EQ(rows.modes, kRowModes);
-  std::vector<double> pool(rows.data.size(), 0.0);  // the zero class first, as the effect lays it out
-  pool.insert(pool.end(), rows.data.begin(), rows.data.end());
+  CubicPool pool(static_cast<std::size_t>(kCubicFloats * rows.rows), 0.0f);  // the zero class first, as the effect lays it out
+  append_cubic_rows(rows, pool);
+  ASSERT_EQ(reinterpret_cast<std::uintptr_t>(pool.data()) % 64, 0u);
   const std::size_t n = 157;  // several of the AVX-512 kernel's chunks of 64 partners, the last one partial
   std::vector<double> x(n), y(n), z(n);
   // Packed entries (core/neighbours.hpp): index in the low 24 bits, 2 bits of image per axis with
@@ -198,7 +203,7 @@ TEST(StreamingKernel, RowKernelMatchesPairForm) {
   for (std::size_t k = 0; k < n; ++k) {
     const double r = 5e-6 * std::pow(1.13, static_cast<double>(k % 50)), th = 0.37 * static_cast<double>(k);  // some beyond r_c
     x[k] = r * std::cos(th); y[k] = r * std::sin(th) * 0.6; z[k] = r * std::sin(th) * 0.8;
-    const double fields[8] = {x[k], y[k], z[k], static_cast<double>(rows.data.size()), t.w_re_m_s, t.alpha_re, t.beta_re, t.beta_im};
+    const double fields[8] = {x[k], y[k], z[k], static_cast<double>(kCubicFloats * rows.rows), t.w_re_m_s, t.alpha_re, t.beta_re, t.beta_im};
     std::copy(fields, fields + 8, rec + 8 * k);
     partner[k] = static_cast<std::uint32_t>(k) | zero_image;
   }
@@ -207,17 +212,28 @@ TEST(StreamingKernel, RowKernelMatchesPairForm) {
     const PackedEntries entries{partner.data(), (1u << 24) - 1u, 3u, 24, 2, shift_of};
     StreamingRowData d{entries, rec, pool.data(), rows.rows, rows.eta_min,
                        1.0 / rows.h, rows.h, first ? &FirstOrderTable::instance() : nullptr, 1.0 / s.delta_m, rc * rc};
-    double w[3];
-    const std::uint64_t count = streaming_row(d, 0.0, 0.0, 0.0, 0, static_cast<std::int64_t>(n), w);
     Vec3 ref;
+    double magnitude = 0.0, worst = 0.0;
     std::uint64_t ref_count = 0;
     for (std::size_t k = 0; k < n; ++k) {
+      const auto q = static_cast<std::int64_t>(k);
+      double wk[3];
+      const std::uint64_t one = streaming_row(d, 0.0, 0.0, 0.0, q, q + 1, wk);
       const Vec3 r{-x[k], -y[k], -z[k]};
-      if (dot(r, r) > rc * rc) continue;
-      ref += streaming_pair_velocity(r, t, 1.0 / s.delta_m, first);
-      ++ref_count;
+      const bool inside = dot(r, r) <= rc * rc;
+      EXPECT_EQ(one, inside ? 1u : 0u) << k;
+      const Vec3 u = inside ? streaming_pair_velocity(r, t, 1.0 / s.delta_m, first) : Vec3{};
+      const double error = norm(Vec3{wk[0], wk[1], wk[2]} - u);
+      EXPECT_LE(error, (first ? 3e-5 : 2e-5) * norm(u)) << first << " partner " << k;
+      if (norm(u) > 0.0) worst = std::max(worst, error / norm(u));
+      ref += u;
+      magnitude += norm(u);
+      ref_count += inside ? 1u : 0u;
     }
+    double w[3];
+    const std::uint64_t count = streaming_row(d, 0.0, 0.0, 0.0, 0, static_cast<std::int64_t>(n), w);
     EXPECT_EQ(count, ref_count);
-    EXPECT_LT(norm(Vec3{w[0], w[1], w[2]} - ref), 1e-9 * norm(ref)) << first;
+    EXPECT_LT(norm(Vec3{w[0], w[1], w[2]} - ref), 2e-6 * magnitude) << first;
+    std::cout << (first ? "u_s + u1" : "u_s") << ": worst pair " << worst << " of its magnitude\n";
   }
 }
