@@ -100,6 +100,25 @@ TEST(ViscousRadiation, NearFieldOfIdenticalParticlesStaysFinite) {
   EXPECT_NEAR(limit_axis, 1.18e-11, 0.005e-11);
 }
 
+TEST(ViscousRadiation, NearFieldOfUnlikeParticlesGrowsAsInverseSquare) {
+  // r << delta: the x^2 term of h - 1 survives the real part when conj(D_m) D_n is complex, so
+  // f_r -> (3c^2 - 1) Im(conj(D_m) D_n) / (16 pi eta omega r^2); the tangential part stays finite.
+  const ViscousRadiation v = viscous(1e12);
+  const double R_m = 1e-6, R_n = 4e-6;
+  const cd d_m = v.strength(R_m, slip(R_m)), d_n = v.strength(R_n, slip(R_n));
+  const double k = std::imag(std::conj(d_m) * d_n) / (16.0 * kPi * air().viscosity * kOmega);
+  ASSERT_GT(std::abs(k), 0.0);
+  for (double ratio : {1e-2, 1e-3, 1e-4})
+    for (double theta : {0.0, 0.3, kPi / 2}) {
+      const double c = std::cos(theta), r = ratio * v.medium.delta;
+      const Vec3 x = at(r, theta), f = v.force(x, d_m, d_n);
+      EXPECT_NEAR(radial(f, x) * r * r, k * (3 * c * c - 1), 2.0 * ratio * std::abs(k)) << ratio << " " << theta;
+    }
+  // Identical particles have no such term: at delta/1000 their force is 1e-4 of this one's.
+  const Vec3 x = at(1e-3 * v.medium.delta, 0.0);
+  EXPECT_LT(norm(v.force(x, d_m, d_m)), 1e-3 * norm(v.force(x, d_m, d_n)));
+}
+
 TEST(ViscousRadiation, NewtonsThirdLawForIdenticalParticlesOnly) {
   const ViscousRadiation v = viscous();
   const cd d4 = v.strength(4e-6, slip(4e-6)), d1 = v.strength(1e-6, slip(1e-6));
