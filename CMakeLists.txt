@@ -114,6 +114,10 @@ target_compile_definitions(sonodem_core PUBLIC SONODEM_VERSION="${PROJECT_VERSIO
 add_library(sonodem_config src/io/config.cpp)
 target_link_libraries(sonodem_config PUBLIC sonodem_core PRIVATE tomlplusplus::tomlplusplus)
 
+# Linked into each program (not into the Python module): the replaced operator new of
+# src/core/huge_pages.cpp.
+add_library(sonodem_huge_pages OBJECT src/core/huge_pages.cpp)
+
 add_executable(sonodem
   apps/main.cpp
   apps/commands.cpp
@@ -121,7 +125,7 @@ add_executable(sonodem
   apps/streaming.cpp
   apps/ensemble.cpp
 )
-target_link_libraries(sonodem PRIVATE sonodem_config sonodem_core CLI11::CLI11)
+target_link_libraries(sonodem PRIVATE sonodem_huge_pages sonodem_config sonodem_core CLI11::CLI11)
 target_include_directories(sonodem PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(sonodem PRIVATE SONODEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 set_target_properties(sonodem PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -34,7 +34,7 @@ add_executable(sonodem_unit
   unit/test_close_pairs.cpp
   unit/test_parallel.cpp
 )
-target_link_libraries(sonodem_unit PRIVATE sonodem_config sonodem_core GTest::gtest_main)
+target_link_libraries(sonodem_unit PRIVATE sonodem_huge_pages sonodem_config sonodem_core GTest::gtest_main)
 target_include_directories(sonodem_unit PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(sonodem_unit PRIVATE SONODEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # ctest runs two tests at a time on two cores: one OpenMP thread each (the thread-count test sets
