@@ -1,10 +1,10 @@
 #pragma once
 // The vector helpers of the AVX-512 form of streaming_row (streaming_row_avx512.cpp; docs/model.md
-// 5.2): an inverse square root and a reciprocal by Newton steps, an inline logarithm. Where this
-// header defines SONODEM_STREAMING_AVX512, that form replaces the portable loop of
-// streaming_wake_kernel.cpp: GCC 12 does not vectorise the portable loop (its if-conversion gives
-// up on this body), which then runs scalar. Same formulas and masks in both; the test
-// StreamingKernel.RowKernelMatchesPairForm covers whichever is compiled.
+// 5.2), single precision on eight lanes: an inverse square root by a Newton step, an inline
+// logarithm. Where this header defines SONODEM_STREAMING_AVX512, that form replaces the portable
+// loop of streaming_wake_kernel.cpp: GCC 12 does not vectorise the portable loop (its
+// if-conversion gives up on this body), which then runs scalar. Same formulas and masks in both;
+// the test StreamingKernel.RowKernelMatchesPairForm covers whichever is compiled.
 #if defined(__AVX512F__) && defined(__AVX512DQ__) && defined(__AVX512VL__) && !defined(SONODEM_NO_AVX512)
 #define SONODEM_STREAMING_AVX512 1
 #include <immintrin.h>
@@ -14,40 +14,6 @@
 
 namespace sonodem::avx512 {
 
-// 1/sqrt(x) for positive normal x: the 14-bit estimate and three Newton steps (relative error
-// near 1e-16; a division and a square root cost several times more on 512-bit vectors).
-inline __m512d rsqrt(__m512d x) {
-  const __m512d half_x = _mm512_mul_pd(x, _mm512_set1_pd(0.5)), three_halves = _mm512_set1_pd(1.5);
-  __m512d y = _mm512_rsqrt14_pd(x);
-  for (int k = 0; k < 3; ++k) y = _mm512_mul_pd(y, _mm512_fnmadd_pd(half_x, _mm512_mul_pd(y, y), three_halves));
-  return y;
-}
-
-// 1/x for positive normal x: the 14-bit estimate and three Newton steps.
-inline __m512d reciprocal(__m512d x) {
-  const __m512d two = _mm512_set1_pd(2.0);
-  __m512d y = _mm512_rcp14_pd(x);
-  for (int k = 0; k < 3; ++k) y = _mm512_mul_pd(y, _mm512_fnmadd_pd(x, y, two));
-  return y;
-}
-
-// ln(x) for positive normal x: x = m 2^e with m in [sqrt(1/2), sqrt(2)), ln m = 2 atanh(s),
-// s = (m - 1)/(m + 1), |s| <= 0.172, the odd series to s^15 (absolute error below 2e-14: what
-// the tables need, eta to far better than their step; StreamingKernel.RowKernelMatchesPairForm).
-inline __m512d log_positive(__m512d x) {
-  __m512d e = _mm512_getexp_pd(x);
-  __m512d m = _mm512_getmant_pd(x, _MM_MANT_NORM_1_2, _MM_MANT_SIGN_zero);
-  const __mmask8 big = _mm512_cmp_pd_mask(m, _mm512_set1_pd(1.4142135623730951), _CMP_GT_OQ);
-  m = _mm512_mask_mul_pd(m, big, m, _mm512_set1_pd(0.5));
-  e = _mm512_mask_add_pd(e, big, e, _mm512_set1_pd(1.0));
-  const __m512d one = _mm512_set1_pd(1.0);
-  const __m512d s = _mm512_mul_pd(_mm512_sub_pd(m, one), reciprocal(_mm512_add_pd(m, one))), s2 = _mm512_mul_pd(s, s);
-  __m512d p = _mm512_set1_pd(1.0 / 15.0);
-  for (int k = 13; k >= 1; k -= 2) p = _mm512_fmadd_pd(p, s2, _mm512_set1_pd(1.0 / k));
-  const __m512d ln_m = _mm512_mul_pd(_mm512_add_pd(s, s), p);
-  return _mm512_fmadd_pd(e, _mm512_set1_pd(0.6931471805599453), ln_m);
-}
-
 // Single precision, eight lanes (256-bit operations cost half a 512-bit one here).
 // 1/sqrt(x) for positive normal x: the 14-bit estimate and one Newton step (28 bits).
 inline __m256 rsqrt(__m256 x) {
@@ -55,8 +21,9 @@ inline __m256 rsqrt(__m256 x) {
   return _mm256_mul_ps(y, _mm256_fnmadd_ps(_mm256_mul_ps(x, _mm256_set1_ps(0.5f)), _mm256_mul_ps(y, y), _mm256_set1_ps(1.5f)));
 }
 
-// ln(x) for positive normal x, as the double form: the odd series of 2 atanh(s) to s^9 (truncation
-// below 1e-9 of ln m; the result is good to the float rounding of ln x, about 1e-7 of |ln x|).
+// ln(x) for positive normal x: x = m 2^e with m in [sqrt(1/2), sqrt(2)), ln m = 2 atanh(s),
+// s = (m - 1)/(m + 1), |s| <= 0.172, the odd series to s^9 (truncation below 1e-9 of ln m; the
+// result is good to the float rounding of ln x, about 1e-7 of |ln x|).
 inline __m256 log_positive(__m256 x) {
   __m256 e = _mm256_getexp_ps(x);
   __m256 m = _mm256_getmant_ps(x, _MM_MANT_NORM_1_2, _MM_MANT_SIGN_zero);
@@ -71,8 +38,6 @@ inline __m256 log_positive(__m256 x) {
   for (float k : {7.0f, 5.0f, 3.0f, 1.0f}) p = _mm256_fmadd_ps(p, s2, _mm256_set1_ps(1.0f / k));
   return _mm256_fmadd_ps(e, _mm256_set1_ps(0.69314718f), _mm256_mul_ps(_mm256_add_ps(s, s), p));
 }
-
-inline __m512d gather(const double* base, __m512i index) { return _mm512_i64gather_pd(index, base, 8); }
 
 }  // namespace sonodem::avx512
 #endif
