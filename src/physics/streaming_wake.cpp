@@ -2,8 +2,10 @@
 
 #include <fmt/format.h>
 
+#include <climits>
 #include <cmath>
 #include <mutex>
+#include <stdexcept>
 
 #include "io/case_def.hpp"
 
@@ -82,6 +84,9 @@ const StreamingWake::Class& StreamingWake::class_of(double radius_m, double dens
     const StreamingSource c = make_streaming_source(centre_m, density, ctx.gas, ctx.field, table);
     Class k{make_mean_rows(c.mean, table.eta_min(), table.eta_step()), static_cast<std::int64_t>(pool_.size())};
     append_cubic_rows(k.rows, pool_);
+    // The row kernel holds offsets into the pool as 32-bit integers (millions of classes).
+    if (pool_.size() > static_cast<std::size_t>(INT32_MAX))
+      throw std::runtime_error(fmt::format("the streaming wake's table of {} size classes exceeds 2^31 values", classes_.size() + 1));
     it = classes_.emplace(key, std::move(k)).first;
   }
   return it->second;
