@@ -55,11 +55,17 @@ for a in sorted({k[0] for k in runs}):
     mean = [statistics.mean(v) for v in vals]
     line, = ax.plot(t, mean, label=f"a = {a} ({len(series)} seeds)")
     ax.fill_between(t, [min(v) for v in vals], [max(v) for v in vals], color=line.get_color(), alpha=0.2)
-ax.plot([6.0], [0.5], "k*", markersize=10, label="paper, 145 dB: about 0.5 after 6 s")
+# The case's sound level and particle count, from a run's case.toml (the runs share the case).
+case_text = next(iter(sorted(out.glob("a*_seed*/case.toml")))).read_text() if runs else ""
+spl = re.search(r"^spl\s*=\s*([0-9.]+)", case_text, re.M)
+count = re.search(r"^count\s*=\s*([0-9]+)", case_text, re.M)
+spl_db = float(spl.group(1)) if spl else 145.0
+if spl_db == 145.0:
+    ax.plot([6.0], [0.5], "k*", markersize=10, label="paper, 145 dB: about 0.5 after 6 s")
 ax.set_xlabel("t [s]")
 ax.set_ylabel("N / N0")
 ax.set_ylim(0, 1.05)
-ax.set_title("145 dB, 333 particles, streaming wake: mean and range over seeds" + suffix)
+ax.set_title(f"{spl_db:g} dB, {count.group(1) if count else '?'} particles, streaming wake: mean and range over seeds" + suffix)
 ax.legend()
 fig.tight_layout()
 fig.savefig(out / "n_over_n0.png", dpi=120)
