@@ -2,11 +2,13 @@
 # Long runs lose nothing: a volume run is killed with SIGKILL at random moments five times in a
 # row, resumed each time, and must end with exactly the files of a run that was never
 # interrupted. Usage: cli_sigkill.sh SONODEM CASE WORKDIR [SEED]
+# The run (150 particles to 0.06 s) takes about 3 s here: long enough for five rounds of a
+# checkpoint and a kill up to 0.3 s later on a quiet machine (with 0.03 s one run ended after four).
 set -euo pipefail
 prog=$1 case=$2 work=$3
 RANDOM=${4:-20261214}  # fixed seed: the same moments on every run of the test
 rm -rf "$work"; mkdir -p "$work"
-sets=(--set run.t_end=0.03 --set output.interval=0.0005 --set output.vtk_interval=0.005 --set volume.count=150
+sets=(--set run.t_end=0.06 --set output.interval=0.0005 --set output.vtk_interval=0.005 --set volume.count=150
       --set run.checkpoint_every=0.2)
 "$prog" run "$case" -o "$work/full" -q "${sets[@]}" > /dev/null
 d=$work/killed
