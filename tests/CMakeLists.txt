@@ -33,6 +33,7 @@ add_executable(sonodem_unit
   unit/test_averaged.cpp
   unit/test_close_pairs.cpp
   unit/test_parallel.cpp
+  unit/test_huge_pages.cpp
 )
 target_link_libraries(sonodem_unit PRIVATE sonodem_huge_pages sonodem_config sonodem_core GTest::gtest_main)
 target_include_directories(sonodem_unit PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
