@@ -3,7 +3,7 @@
 // tables no longer stay in the caches and the loops wait on page walks (docs/performance.md,
 // "Cost per particle-step as N grows": 18 % of an averaged step at 10^6 particles). Linux leaves
 // huge pages to madvise(MADV_HUGEPAGE) by default, so the programs of this project (the CLI, the
-// benchmarks, the tests) replace the global operator new: blocks of 1 MiB or more are 2 MiB
+// benchmarks, the tests) replace the global operator new: blocks of 4 MiB or more are 2 MiB
 // aligned and advised; everything else goes to malloc as before. Every block is freed with free(),
 // so the replaced operator delete needs to know nothing of the block. The contents, and so every
 // result, are the same; only where the kernel maps them changes.

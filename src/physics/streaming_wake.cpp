@@ -115,8 +115,8 @@ void StreamingWake::update_sources(const EffectContext& ctx) const {
   const Particles& p = ctx.particles;
   const std::size_t n = p.size();
   sources_.resize(n); terms_.resize(n);
-  records_.resize(8 * n + 8);
-  double* rec = aligned_records();
+  records_.resize(8 * n);
+  double* rec = records_.data();
   const std::complex<double> phase = std::exp(std::complex<double>(0.0, -ctx.field.omega() * ctx.t_field));
   for_each_source(ctx, [&](std::size_t j) {
     Source& s = sources_[j];
@@ -129,11 +129,6 @@ void StreamingWake::update_sources(const EffectContext& ctx) const {
   });
 }
 
-double* StreamingWake::aligned_records() const {
-  const auto misalign = (reinterpret_cast<std::uintptr_t>(records_.data()) / 8) % 8;
-  return records_.data() + (8 - misalign) % 8;
-}
-
 // docs/model.md 5.2: the wake of every partner j at i, u_s + u1 [m/s], at the phase omega t_field.
 void StreamingWake::accumulate(const EffectContext& ctx, EffectSums& sums) const {
   const Particles& p = ctx.particles;
@@ -143,7 +138,7 @@ void StreamingWake::accumulate(const EffectContext& ctx, EffectSums& sums) const
   const double rc2 = params_.cutoff_m * params_.cutoff_m;
   const bool first = params_.first_order, rows_kernel = table.even_modes() == kRowModes;
   const NeighbourList& nl = ctx.neighbours;
-  const StreamingRowData d{nl.packed(), aligned_records(), pool_.data(), table.eta_points(), table.eta_min(), 1.0 / table.eta_step(), table.eta_step(),
+  const StreamingRowData d{nl.packed(), records_.data(), pool_.data(), table.eta_points(), table.eta_min(), 1.0 / table.eta_step(), table.eta_step(),
                            first ? &FirstOrderTable::instance() : nullptr, inv_delta, rc2};
   std::uint64_t count = 0;
 #pragma omp parallel for schedule(dynamic, 16) reduction(+ : count) if (p.size() > 256)

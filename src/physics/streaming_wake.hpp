@@ -69,13 +69,12 @@ class StreamingWake final : public Effect {
   Source make_source(double radius_m, double density, const EffectContext& ctx) const;
   const Class& class_of(double radius_m, double density, const EffectContext& ctx) const;
   void update_sources(const EffectContext& ctx) const;
-  double* aligned_records() const;
   StreamingWakeParams params_;
   mutable std::map<std::pair<double, long>, Class> classes_;  // (density, radius bin)
   mutable CubicPool pool_;                                    // every class's cubic rows, after a zero class
   mutable std::vector<Source> sources_;
   mutable std::vector<StreamingSourceTerms> terms_;
-  mutable std::vector<double> records_;  // StreamingRowData::records, 8 per particle (+ alignment)
+  mutable AlignedVector<double> records_;  // StreamingRowData::records, 8 per particle
 };
 
 // The table shipped with the sources (data/streaming_table.csv), loaded once.

@@ -17,9 +17,9 @@
 #include <cstddef>
 #include <cstdint>
 #include <map>
-#include <new>
 #include <vector>
 
+#include "core/aligned.hpp"
 #include "core/neighbours.hpp"
 #include "core/vec3.hpp"
 #include "streaming/streaming_table.hpp"
@@ -39,19 +39,7 @@ struct MeanRows {
 };
 MeanRows make_mean_rows(const streaming::NormalisedStreaming& ns, double eta_min, double h);
 
-// Storage the row kernel loads whole 64-byte lines from.
-template <class T>
-struct Aligned64 {
-  using value_type = T;
-  Aligned64() = default;
-  template <class U>
-  Aligned64(const Aligned64<U>&) {}
-  T* allocate(std::size_t n) { return static_cast<T*>(::operator new(n * sizeof(T), std::align_val_t{64})); }
-  void deallocate(T* p, std::size_t) { ::operator delete(p, std::align_val_t{64}); }
-  template <class U>
-  bool operator==(const Aligned64<U>&) const { return true; }
-};
-using CubicPool = std::vector<float, Aligned64<float>>;
+using CubicPool = AlignedVector<float>;  // 64-byte aligned: the kernel loads whole intervals
 
 // The row kernel's form of a class: per interval k (eta_min + k h .. + h) the cubic
 // n (n + 1) G_n(eta_min + (k + s) h) = c0 + c1 s + c2 s^2 + c3 s^3 of each mode n = 2, 4, 6, 8
@@ -78,7 +66,7 @@ class FirstOrderTable {
 
  private:
   std::vector<double> v_;
-  std::vector<float, Aligned64<float>> f_;
+  AlignedVector<float> f_;
 };
 
 // What one source contributes, for one evaluation (time t).

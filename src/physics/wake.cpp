@@ -111,8 +111,8 @@ void Wake::accumulate(const EffectContext& ctx, EffectSums& sums) const {
 #ifdef SONODEM_WAKE_AVX512
   // One 64-byte record per source (see wake_avx512.hpp), 64-byte aligned; not needed when every
   // row is short (fewer particles than one vector).
-  records_.resize(8 * n + 8);
-  double* rec = records_.data() + (8 - (reinterpret_cast<std::uintptr_t>(records_.data()) / 8) % 8) % 8;
+  records_.resize(8 * n);
+  double* rec = records_.data();
   if (n > kShortRow)
     for_each_source(ctx, [&](std::size_t j) {
       double* r = rec + 8 * j;

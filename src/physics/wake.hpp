@@ -13,6 +13,8 @@
 #include <cmath>
 #include <vector>
 
+#include "core/aligned.hpp"
+
 #include "physics/effect.hpp"
 
 namespace sonodem {
@@ -70,7 +72,7 @@ class Wake final : public Effect {
   WakeParams params_;
   // Per-source scratch (structure of arrays), rebuilt at every evaluation.
   mutable std::vector<double> eux_, euy_, euz_, k_, a0_;
-  mutable std::vector<double> records_;  // AVX-512 kernel: one 64-byte record per source
+  mutable AlignedVector<double> records_;  // AVX-512 kernel: one 64-byte record per source
 };
 
 }  // namespace sonodem
