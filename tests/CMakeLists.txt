@@ -31,6 +31,7 @@ add_executable(sonodem_unit
   unit/test_streaming.cpp
   unit/test_streaming_wake.cpp
   unit/test_averaged.cpp
+  unit/test_effect_spans.cpp
   unit/test_close_pairs.cpp
   unit/test_parallel.cpp
   unit/test_huge_pages.cpp

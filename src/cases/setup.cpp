@@ -68,6 +68,9 @@ std::unique_ptr<Integrator> make_integrator(const CaseDef& def, const PhysicsSet
   p.close_pairs.points = static_cast<int>(def.integrator.close_pair_points);
   p.close_pairs.sweep_fraction = def.integrator.close_pair_sweep;
   p.max_step_drift_m = max_step_drift_m;
+  p.spans.max_periods = static_cast<int>(def.integrator.span_max_periods);
+  p.spans.relative_tolerance = def.integrator.span_tolerance;
+  p.spans.absolute_tolerance_m_s = def.integrator.span_abs_tolerance;
   return std::make_unique<AveragedIntegrator>(p, physics);
 }
 

@@ -99,11 +99,24 @@ void AveragedIntegrator::evaluate_close(Simulation& sim, std::size_t q, int peri
   EffectSums close;
   const double tq = phase_time(q, nq, period);
   evaluate(t0 + tq, ps.field.velocity(t0 + tq), close);
-  close_base_.resize(6 * members.size());
+  close_base_.resize(6 * members.size() * nq);
+  std::vector<float> kept;
   for (std::size_t m = 0; m < members.size(); ++m) {  // the owners' members (their rows)
     const std::uint32_t i = members[m];
     if (!mine(i)) continue;
-    double* b = &close_base_[6 * m];
+    double* b = &close_base_[(m * nq + q) * 6];
+    const double body = p.mass(i) * states_.body_acceleration(p.density[i]);
+    if (!evaluated(i)) {  // its other pairs' part is the one it keeps (effect_spans.hpp), less the body forces
+      kept.resize(nq * kPerPhase);
+      spans_.effects_now(i, kept.data());
+      for (int c = 0; c < 6; ++c) b[c] = kept[q * kPerPhase + c];
+      b[5] += body;
+      float* r = &per_phase_[(i * nq + q) * kPerPhase];  // its effects at the phase point
+      r[0] = static_cast<float>(b[0] + close.wx[i]); r[1] = static_cast<float>(b[1] + close.wy[i]);
+      r[2] = static_cast<float>(b[2] + close.wz[i]); r[3] = static_cast<float>(b[3] + close.fx[i]);
+      r[4] = static_cast<float>(b[4] + close.fy[i]); r[5] = static_cast<float>(b[5] + close.fz[i] - body);
+      continue;
+    }
     b[0] = at_q.wx[i] - close.wx[i]; b[1] = at_q.wy[i] - close.wy[i]; b[2] = at_q.wz[i] - close.wz[i];
     b[3] = at_q.fx[i] - close.fx[i]; b[4] = at_q.fy[i] - close.fy[i]; b[5] = at_q.fz[i] - close.fz[i];
   }
@@ -117,7 +130,7 @@ void AveragedIntegrator::evaluate_close(Simulation& sim, std::size_t q, int peri
     for (std::size_t m = 0; m < members.size(); ++m) {  // the others' slots still hold their paths
       const std::uint32_t i = members[m];
       if (!mine(i)) continue;
-      const double* b = &close_base_[6 * m];
+      const double* b = &close_base_[(m * nq + q) * 6];
       const double body = p.mass(i) * states_.body_acceleration(p.density[i]);  // in the lone state
       float* r = &fine_[(m * ns + static_cast<std::size_t>(slot)) * kPerPhase];
       r[0] = static_cast<float>(b[0] + close.wx[i]); r[1] = static_cast<float>(b[1] + close.wy[i]);

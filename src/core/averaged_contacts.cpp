@@ -34,6 +34,7 @@ std::vector<ContactPair> AveragedIntegrator::contacts(const Simulation& sim, dou
   double allowed = static_cast<double>(params_.max_periods);  // periods for the next step
   double first = std::numeric_limits<double>::max();
   std::vector<ContactPair> touching;
+  if (spans_.enabled()) spans_.count_down(periods_);
   // cos and sin of omega tau at the samples of a period, shared by every pair (one frequency).
   const double omega = n > 0 ? state_of_[0]->omega : 0.0;
   std::vector<double> cos_at(samples + 1), sin_at(samples + 1);
@@ -54,6 +55,10 @@ std::vector<ContactPair> AveragedIntegrator::contacts(const Simulation& sim, dou
     const double drift = norm(move) / periods_;  // per period [m]
     const double gap = norm(d1) - contact - swing;
     if (drift > 0.0) allowed = std::min(allowed, params_.gap_fraction * std::max(gap, 0.0) / drift);
+    if (gap <= 0.0 && spans_.enabled()) {  // within their swing: both are evaluated at the next step
+      spans_.cap(i, 0.0);
+      spans_.cap(j, 0.0);
+    }
     if (!swept_contact(d0, d1, contact + swing)) return;
     // Fine search along the step: mean drift (straight) plus the relative oscillation.
     Vec3 prev = d0;
@@ -99,6 +104,7 @@ std::vector<ContactPair> AveragedIntegrator::contacts(const Simulation& sim, dou
           std::min<std::int64_t>(next_periods_, static_cast<std::int64_t>(params_.max_step_drift_m / per_period)), 1,
           params_.max_periods);
   }
+  if (spans_.enabled()) spans_.keep(p);
   std::sort(touching.begin(), touching.end(),
             [](const ContactPair& a, const ContactPair& b) { return a.i != b.i ? a.i < b.i : a.j < b.j; });
   touching.erase(std::unique(touching.begin(), touching.end()), touching.end());

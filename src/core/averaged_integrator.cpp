@@ -18,7 +18,9 @@ using averaged::tabulate;
 namespace {
 constexpr std::size_t kParallelThreshold = 256;
 // The integrator's block in a checkpoint; AVG-02 adds the path history (AVG-01 still loads).
-constexpr char kStateTag[8] = "AVG-02";
+// AVG-03 the effect spans (effect_spans.hpp).
+constexpr char kStateTag[8] = "AVG-03";
+constexpr char kStateTagV2[8] = "AVG-02";
 constexpr char kStateTagV1[8] = "AVG-01";
 
 // The lone particle at phase point tq: slip s0 (x, z), drag drive g0 = target u_ac - v_lone (x, z)
@@ -60,7 +62,9 @@ void record_path(float* e, double w, const double o[3], const double dv[3], cons
 }  // namespace
 
 AveragedIntegrator::AveragedIntegrator(const AveragedParams& params, const PhysicsSet& physics)
-    : params_(params), states_(physics, 12, params.state_class_width) {}
+    : params_(params),
+      states_(physics, 12, params.state_class_width),
+      spans_(params.spans, static_cast<std::size_t>(params.phase_points)) {}
 
 const double* AveragedIntegrator::phase_table(const PeriodicState& s, double period) {
   auto [it, fresh] = tables_.try_emplace(&s);
@@ -155,9 +159,11 @@ void AveragedIntegrator::evaluate_phases(Simulation& sim, int periods, bool on_p
     } else {
       for (std::size_t i = 0; i < n; ++i) place(i);
     }
-    evaluate_effects(sim, sim.neighbour_list(), list_sources_, t0 + tq, u, sums);
+    evaluate_effects(sim, spans_.enabled() ? spans_.active_rows() : sim.neighbour_list(), list_sources_, t0 + tq,
+                     u, sums);
     if (close_.any()) evaluate_close(sim, q, periods, on_predicted_path, sums);
     for (const std::uint32_t i : owned_) {  // the others' slots still hold their paths
+      if (!evaluated(i)) continue;          // it integrates with the effects it keeps
       float* r = &per_phase_[(i * nq + q) * kPerPhase];
       // The body forces are in the lone state already: F is what the pair effects add.
       const double body = p.mass(i) * states_.body_acceleration(p.density[i]);
@@ -169,7 +175,7 @@ void AveragedIntegrator::evaluate_phases(Simulation& sim, int periods, bool on_p
 }
 
 // The deviation over the step, exactly over each sub-step with frozen rates (docs/averaged.md 3).
-void AveragedIntegrator::integrate(Simulation& sim, int periods, bool commit) {
+void AveragedIntegrator::integrate(Simulation& sim, int periods, bool commit, bool all) {
   PhaseTimer timer(sim.mutable_phase_times(), PhaseTimes::integrate);
   Particles& p = sim.mutable_particles();
   const Drag& drag = sim.physics().drag;
@@ -212,6 +218,7 @@ void AveragedIntegrator::integrate(Simulation& sim, int periods, bool commit) {
     std::vector<const float*> effects;  // per sub-step: the effects it integrates with
     std::vector<std::int64_t> slot;     // per sub-step of a member: its slot in fine_ (-1: the phase point's)
     std::vector<float> path, fine_path;
+    std::vector<float> kept;            // an inactive particle's effects (effect_spans.hpp)
   };
   auto one = [&](std::size_t i, Scratch& scratch) {
     std::vector<Lone>& lone = scratch.lone;
@@ -240,8 +247,13 @@ void AveragedIntegrator::integrate(Simulation& sim, int periods, bool commit) {
         lone[f] = lone_at(v, radius, fine_slip_u[f], fine_drive_u[f], drag);
       }
     } else {
+      const float* kept = nullptr;
+      if (!evaluated(i)) {
+        spans_.effects_now(i, scratch.kept.data());
+        kept = scratch.kept.data();
+      }
       for (std::size_t q = 0; q < nq; ++q) {
-        effects[q] = &per_phase_[(i * nq + q) * kPerPhase];
+        effects[q] = kept ? kept + q * kPerPhase : &per_phase_[(i * nq + q) * kPerPhase];
         lone[q] = lone_at(tab + 4 * q, radius, slip_u[q], drive_u[q], drag);
       }
     }
@@ -306,22 +318,39 @@ void AveragedIntegrator::integrate(Simulation& sim, int periods, bool commit) {
   };
   auto scratch = [&] {
     return Scratch{std::vector<Lone>(nf), std::vector<const float*>(nf), std::vector<std::int64_t>(nf),
-                   std::vector<float>(nq * 6), std::vector<float>(n_stored * 6)};
+                   std::vector<float>(nq * 6), std::vector<float>(n_stored * 6), std::vector<float>(nq * kPerPhase)};
   };
-  const std::size_t n_owned = owned_.size();
-  if (n_owned >= kParallelThreshold) {
+  // A prediction again for a particle that keeps its effects (effect_spans.hpp) would give the
+  // path it has: only its first one is made (a close-pair member's slots of fine_ hold effects again).
+  const std::vector<std::uint32_t>& rows = all || !spans_.enabled() ? owned_ : repredicted_;
+  const std::size_t n_rows = rows.size();
+  if (n_rows >= kParallelThreshold) {
 #pragma omp parallel
     {
       Scratch own = scratch();
 #pragma omp for schedule(static)
-      for (std::size_t k = 0; k < n_owned; ++k) one(owned_[k], own);
+      for (std::size_t k = 0; k < n_rows; ++k) one(rows[k], own);
     }
   } else {
     Scratch own = scratch();
-    for (std::size_t k = 0; k < n_owned; ++k) one(owned_[k], own);
+    for (std::size_t k = 0; k < n_rows; ++k) one(rows[k], own);
   }
   share_owned(sim, commit, writes_path);
   if (keep) history_.keep(p, per_phase_, nq * 6);
+}
+
+void AveragedIntegrator::keep_effects(const Simulation& sim) {
+  const Particles& p = sim.particles();
+  const std::size_t nq = static_cast<std::size_t>(params_.phase_points);
+  std::vector<float> far(nq * kPerPhase);
+  spans_.store(p, owned_, sim.physics().gas.viscosity, [&](std::size_t i) -> const float* {
+    const std::int64_t m = close_.slot(i);
+    if (m < 0) return &per_phase_[i * nq * kPerPhase];
+    const double body = p.mass(i) * states_.body_acceleration(p.density[i]);
+    for (std::size_t k = 0; k < nq * kPerPhase; ++k)
+      far[k] = static_cast<float>(close_base_[static_cast<std::size_t>(m) * nq * kPerPhase + k] - (k % 6 == 5 ? body : 0.0));
+    return far.data();
+  });
 }
 
 bool AveragedIntegrator::predict_from_history(const Particles& p, int periods, double period) {
@@ -370,14 +399,23 @@ std::int64_t AveragedIntegrator::advance(Simulation& sim, std::int64_t max_ticks
   look_up_states(sim.particles(), sim.dt());
   select_close_pairs(sim);
   find_owned(sim);
+  if (spans_.enabled()) {
+    if (sim.work_share())
+      throw std::runtime_error("integrator.span_max_periods > 1 runs on one process only (docs/averaged.md 3): run without mpirun or set it to 1");
+    spans_.begin_step(sim.particles(), sim.neighbour_list(), close_, periods);
+    repredicted_.clear();
+    for (const std::uint32_t i : owned_)
+      if (spans_.active(i) || close_.slot(i) >= 0) repredicted_.push_back(i);
+  }
   fine_holds_path_ = false;
   sim.capture_step_start();
   evaluate_phases(sim, periods, predict_from_history(sim.particles(), periods, sim.dt()));
   for (int k = 0; k < params_.corrections; ++k) {
-    integrate(sim, periods, false);  // predict the path
+    integrate(sim, periods, false, k == 0);  // predict the path
     evaluate_phases(sim, periods, true);
   }
-  integrate(sim, periods, true);
+  if (spans_.enabled()) keep_effects(sim);
+  integrate(sim, periods, true, true);
   WorkShare* share = sim.work_share();
   sim.mutable_counters().pair_evaluations += share ? share->sum(own_evaluations_) : own_evaluations_;
   own_evaluations_ = 0;
@@ -392,12 +430,14 @@ void AveragedIntegrator::save(std::ostream& out, const Simulation& sim) const {
   write_value(out, steps_);
   write_value(out, sim.neighbour_strategy().built_margin());
   history_.save(out);
+  spans_.save(out);
 }
 
 void AveragedIntegrator::load(std::istream& in, Simulation& sim) {
   char tag[sizeof kStateTag];
   if (!in.read(tag, sizeof tag)) throw std::runtime_error("checkpoint: the averaged integrator's state is missing");
-  const bool v2 = std::equal(tag, tag + sizeof tag, kStateTag);
+  const bool v3 = std::equal(tag, tag + sizeof tag, kStateTag);
+  const bool v2 = v3 || std::equal(tag, tag + sizeof tag, kStateTagV2);
   if (!v2 && !std::equal(tag, tag + sizeof tag, kStateTagV1))
     throw std::runtime_error("checkpoint: the averaged integrator's state is missing");
   read_value(in, next_periods_);
@@ -407,6 +447,8 @@ void AveragedIntegrator::load(std::istream& in, Simulation& sim) {
   sim.neighbour_strategy().restore_built_margin(margin);
   history_ = PathHistory{};
   if (v2) history_.load(in);  // AVG-01 (no history): the next step predicts on the straight drift
+  spans_ = EffectSpans(params_.spans, static_cast<std::size_t>(params_.phase_points));
+  if (v3) spans_.load(in);  // before AVG-03: every particle is evaluated at the next step
 }
 
 }  // namespace sonodem

@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "core/close_pairs.hpp"
+#include "core/effect_spans.hpp"
 #include "core/integrator.hpp"
 #include "core/path_history.hpp"
 #include "core/physics_set.hpp"
@@ -44,6 +45,8 @@ struct AveragedParams {
   double state_class_width = 0.0;
   // Pairs whose relative oscillation passes them close by, evaluated at K Q points (close_pairs.hpp).
   ClosePairParams close_pairs;
+  // Per-particle spans of the effects (effect_spans.hpp); max_periods 1: off.
+  SpanParams spans;
 };
 
 class AveragedIntegrator final : public Integrator {
@@ -60,6 +63,7 @@ class AveragedIntegrator final : public Integrator {
   std::int64_t next_periods() const { return next_periods_; }
   PeriodicStates& states() { return states_; }
   const ClosePairs& close_pairs() const { return close_; }  // those of the last step
+  const EffectSpans& spans() const { return spans_; }
 
  private:
   void look_up_states(const Particles& p, double period_s);
@@ -77,7 +81,8 @@ class AveragedIntegrator final : public Integrator {
   void evaluate_effects(Simulation& sim, const NeighbourList& list, const std::vector<std::uint32_t>* sources,
                         double t_field_s, double u_m_s, EffectSums& out);
   void evaluate_phases(Simulation& sim, int periods, bool on_predicted_path);
-  void integrate(Simulation& sim, int periods, bool commit);
+  // all: every own particle; else those whose path a new pass changes (repredicted_).
+  void integrate(Simulation& sim, int periods, bool commit, bool all);
   // Fills per_phase_ with this step's first path from the kept history (particles matched by id and radius;
   // the others, merged or new, on the straight drift). False when there is no history yet.
   bool predict_from_history(const Particles& p, int periods, double period_s);
@@ -105,6 +110,9 @@ class AveragedIntegrator final : public Integrator {
   // It lives in per_phase_ during a step, so it costs no memory of its own. Saved in checkpoints.
   PathHistory history_;
   std::vector<char> matched_;
+  EffectSpans spans_;
+  std::vector<std::uint32_t> repredicted_;  // own particles evaluated at this step, and close-pair members
+  bool evaluated(std::size_t i) const { return !spans_.enabled() || spans_.active(i); }
   // This step's deviation path within its last period, per (particle, sub-step end): position
   // less the straight chord of the period [m] (3 values); the contact search adds it.
   std::vector<float> path_;              // single precision, as per_phase_
@@ -122,7 +130,11 @@ class AveragedIntegrator final : public Integrator {
   // this step wrote it), and after the last pass the member's deviation path off the chord of
   // its last period at the K Q sub-step ends (as path_, 3 values each), which fits in its
   // fine_stride() values.
-  std::vector<double> close_base_;  // per member: its sums at the phase point less its close pairs' (6)
+  // Per (member, phase point): its sums at the phase point less its close pairs' (6).
+  std::vector<double> close_base_;
+  // What a particle keeps of this step's evaluation (effect_spans.hpp): 6 floats per phase point,
+  // as per_phase_ (F less the body forces); for a close-pair member its other pairs' part alone.
+  void keep_effects(const Simulation& sim);
   bool fine_holds_path_ = false;
   int fine_points() const { return close_.any() ? params_.close_pairs.points : 1; }
   // For an odd K the middle sub-point of each phase interval is the phase point itself: its

@@ -64,6 +64,19 @@ void NeighbourList::finish() {
   for (std::uint32_t k = 0; k < kPadding; ++k) word_.push_back(encode(0, 0, 0, 0));
 }
 
+void NeighbourList::copy_rows(const NeighbourList& from, const std::vector<char>& keep) {
+  bits_ = from.bits_;
+  edge_ = from.edge_;
+  shift_of_ = from.shift_of_;
+  start_.assign(1, 0);
+  word_.clear();
+  for (std::size_t i = 0; i + 1 < from.start_.size(); ++i) {
+    if (keep[i]) word_.insert(word_.end(), from.word_.begin() + from.start_[i], from.word_.begin() + from.start_[i + 1]);
+    start_.push_back(static_cast<std::uint32_t>(word_.size()));
+  }
+  finish();
+}
+
 void NeighbourList::append_rows(const NeighbourList& other) {
   const auto offset = start_.back();
   const auto used = other.start_.back();  // without its padding

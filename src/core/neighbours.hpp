@@ -90,6 +90,9 @@ class NeighbourList {
   void close_row() { start_.push_back(static_cast<std::uint32_t>(word_.size())); }
   // Ends a build: pads past the last row (see kPadding).
   void finish();
+  // This list becomes `from` with only the rows where keep[i] != 0 (the others empty, as under
+  // MPI): the rows a step evaluates when the other particles keep their effects (effect_spans.hpp).
+  void copy_rows(const NeighbourList& from, const std::vector<char>& keep);
   // Appends the rows of another list (built for the next particles, same edge) to this one.
   void append_rows(const NeighbourList& other);
   // After merges: drops removed particles (new_index == UINT32_MAX) and renumbers the rest,

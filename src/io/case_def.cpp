@@ -82,6 +82,20 @@ const std::vector<KeySpec>& case_schema() {
        "Averaged scheme: a pair is close when its relative oscillation sweeps more than this fraction of its "
        "closest distance within one phase interval.",
        {0.0, 100.0, true, false}},
+      {"integrator.span_max_periods", FIELD(integrator.span_max_periods), "-",
+       "Averaged scheme: per-particle spans. A particle whose effects change slowly is evaluated only every "
+       "span periods, with its effects extrapolated from its last two evaluations in between; this is the "
+       "longest span (1: every particle at every step; one process only; docs/averaged.md 3).",
+       closed(1, 1e6)},
+      {"integrator.span_tolerance", FIELD(integrator.span_tolerance), "-",
+       "Averaged scheme: the spans keep the miss of the extrapolated effects at the end of a span, measured "
+       "in the drift they drive (v_eff, the period mean of w + F / 6 pi eta R), below this fraction of "
+       "|v_eff| plus span_abs_tolerance.",
+       {0.0, 10.0, true, false}},
+      {"integrator.span_abs_tolerance", FIELD(integrator.span_abs_tolerance), "m/s",
+       "Averaged scheme: the part of the spans' allowed miss that does not scale with |v_eff| (see "
+       "span_tolerance).",
+       closed(0.0, 1.0)},
       {"integrator.state_class_width", FIELD(integrator.state_class_width), "-",
        "Averaged scheme: width in ln(radius) of the size classes whose particles share one lone periodic state "
        "(0: one state per radius; default 0 for pair cases, 1e-4 for volumes).",

@@ -71,6 +71,9 @@ struct IntegratorDef {
   double gap_fraction = 0.05;           // averaged: relative drift per step / smallest surface gap
   std::int64_t close_pair_points = 3;   // averaged: sub-points K per phase interval for close pairs (1: off)
   double close_pair_sweep = 0.2;        // averaged: close when the sweep per interval > this x closest distance
+  std::int64_t span_max_periods = 1;   // averaged: longest per-particle span of the effects (1: off)
+  double span_tolerance = 0.03;        // averaged: miss of the extrapolated drift at a span's end / |v_eff|
+  double span_abs_tolerance = 1e-6;    // averaged: ... plus this [m/s]
   // averaged: width in ln R of the size classes sharing a periodic state; default 0 (exact) for
   // pair cases, 1e-4 for volumes (state_class_width())
   std::optional<double> state_class_width;

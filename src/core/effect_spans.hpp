@@ -1,0 +1,89 @@
+#pragma once
+// Per-particle step lengths of the period-averaged integrator's slow forcing (docs/averaged.md 3,
+// "Per-particle effect spans"): multirate stepping of the pair effects. A particle whose effects
+// change slowly is evaluated only every M periods (its span); in between it integrates with its
+// effects (the wake and the pair forces at the Q phase points) extrapolated linearly in time from
+// its last two evaluations, while its partners move on. The global step stays as short as the
+// closest pair needs, but the pair evaluations, the cost of a step, are made only for the
+// particles whose span ends.
+//
+// The span is set as an ODE step size is: at each evaluation the extrapolation's miss is measured
+// in the drift the effects drive, v_eff = period mean of w + F / (6 pi eta R) [m/s], and the next
+// span is M_new = M sqrt(allowed / miss), allowed = relative |v_eff| + absolute (the miss of a
+// linear extrapolation grows as M^2), at most twice M and at most max_periods. A particle is evaluated at the next step when it is new or
+// merged, when its row reads a particle that is (its effects jumped), when its close pairs
+// (close_pairs.hpp) are not those of its last evaluation, or when a contact candidate's surface
+// gap is within its swing (averaged_contacts.cpp). A close-pair member keeps only its other
+// pairs' part: its close pairs are evaluated every step.
+#include <cstdint>
+#include <functional>
+#include <istream>
+#include <ostream>
+#include <vector>
+
+#include "core/close_pairs.hpp"
+#include "core/neighbours.hpp"
+#include "core/particles.hpp"
+#include "core/path_history.hpp"
+
+namespace sonodem {
+
+struct SpanParams {
+  int max_periods = 1;         // longest span [periods]; 1: every particle evaluated every step
+  // The miss of the extrapolated drift at the end of a span may reach relative |v_eff| + absolute.
+  double relative_tolerance = 0.03;
+  double absolute_tolerance_m_s = 1e-6;  // [m/s]
+};
+
+class EffectSpans {
+ public:
+  EffectSpans(const SpanParams& params, std::size_t phase_points)
+      : params_(params), effects_(phase_points * 6), width_(2 * effects_ + kExtra) {}
+  bool enabled() const { return params_.max_periods > 1; }
+  const SpanParams& params() const { return params_; }
+
+  // At the start of a step of `periods` periods, after the neighbour update: takes the kept spans
+  // back in p's order and marks the particles to evaluate (see above); `rows` is the step's list.
+  // The effects of the others are extrapolated to the step's middle period.
+  void begin_step(const Particles& p, const NeighbourList& rows, const ClosePairs& close, int periods);
+  bool active(std::size_t i) const { return active_[i] != 0; }
+  std::size_t active_count() const { return active_count_; }
+  // The rows of the active particles (the others empty).
+  const NeighbourList& active_rows() const { return active_rows_; }
+  // The effects an inactive particle integrates with at this step: per phase point w (3) [m/s],
+  // F (3) [N] (less the body forces), into out (6 Q floats).
+  void effects_now(std::size_t i, float* out) const;
+  // After the last evaluation of a step: each active particle i of `which` stores the effects
+  // that effects_of(i) points to (6 floats per phase point) and gets its span.
+  void store(const Particles& p, const std::vector<std::uint32_t>& which, double viscosity_pa_s,
+             const std::function<const float*(std::size_t)>& effects_of);
+  // In the contact search, after a step of `periods` periods: the spans count down; then a close
+  // candidate i gets at most `periods` more (cap), and keep() holds them for the next step.
+  void count_down(int periods);
+  void cap(std::size_t i, double periods);
+  void keep(const Particles& p) { kept_.keep(p, block_, width_); }
+
+  void save(std::ostream& out) const { kept_.save(out); }
+  void load(std::istream& in) { kept_.load(in); }
+
+ private:
+  // A block: the effects of the last evaluation (6 Q), their slope per period (6 Q), then periods
+  // left, age (periods since the evaluation's step began), whether the slope is known, the
+  // evaluation's time within its step (its middle period) and two 24-bit hashes of the close
+  // partners' ids (0 for none; exact in floats).
+  static constexpr std::size_t kExtra = 6;
+  // Periods from the last evaluation to the middle of this step, from a block's extras.
+  double elapsed(const float* extra) const { return extra[1] + lead_ - extra[3]; }
+  float* block(std::size_t i) { return &block_[i * width_]; }
+  SpanParams params_;
+  std::size_t effects_, width_;
+  PathHistory kept_;                 // between steps, matched by id and radius
+  std::vector<float> block_;         // during a step, in particle order
+  std::vector<char> matched_, active_;
+  std::vector<float> close_hash_;    // this step's two hashes per particle
+  std::size_t active_count_ = 0;
+  double lead_ = 0.0;
+  NeighbourList active_rows_;
+};
+
+}  // namespace sonodem

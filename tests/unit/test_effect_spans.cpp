@@ -1,0 +1,142 @@
+// Per-particle effect spans of the averaged integrator (core/effect_spans.hpp, docs/averaged.md 3):
+// without slack they are the plain scheme bit for bit; with it they save evaluations and stay
+// close to the plain scheme; they are independent of the thread count and survive a resume.
+#include <gtest/gtest.h>
+
+#include <omp.h>
+
+#include <cmath>
+#include <filesystem>
+#include <map>
+
+#include "cases/pair.hpp"
+#include "cases/volume.hpp"
+#include "core/averaged_integrator.hpp"
+#include "io/checkpoint.hpp"
+#include "io/config.hpp"
+#include "run_helpers.hpp"
+
+using namespace sonodem;
+using namespace sonodem::test;
+
+namespace {
+const std::string kPairs = SONODEM_SOURCE_DIR "/examples/gonzalez2003/pairs.toml";
+const std::string kFlyash = SONODEM_SOURCE_DIR "/examples/flyash/145dB_333_a720.toml";
+
+// A dense 138 dB volume (small oscillation margins: quick), history predictor, 2 corrections.
+CaseDef volume(double t_end, const std::vector<std::string>& extra = {}) {
+  std::vector<std::string> sets{"volume.count=200", "volume.concentration=1e14", "wake.cutoff_factor=150",
+                                "acoustic.spl=138", "integrator.scheme=averaged", "integrator.predictor=history",
+                                "integrator.corrections=2", "run.t_end=" + std::to_string(t_end)};
+  sets.insert(sets.end(), extra.begin(), extra.end());
+  return load_case(kFlyash, sets);
+}
+
+struct Outcome {
+  std::uint64_t hash;
+  std::int64_t merges;
+  std::uint64_t evaluations;
+  std::map<std::int64_t, std::pair<Vec3, double>> at;  // id -> (position [m], radius [m])
+  std::map<std::int64_t, Vec3> start;
+};
+
+Outcome run(const CaseDef& def) {
+  Simulation sim = make_volume_simulation(def);
+  Outcome o;
+  const Particles& p = sim.particles();
+  for (std::size_t i = 0; i < p.size(); ++i) o.start[p.id[i]] = p.position(i);
+  sim.run_until(def.t_end());
+  o.hash = state_hash(sim);
+  o.merges = sim.counters().merges;
+  o.evaluations = sim.counters().pair_evaluations;
+  for (std::size_t i = 0; i < p.size(); ++i) o.at[p.id[i]] = {p.position(i), p.radius[i]};
+  return o;
+}
+}  // namespace
+
+TEST(EffectSpans, WithoutSlackTheyAreThePlainSchemeBitForBit) {
+  // A tolerance far below any change of the effects gives spans of one period: every particle is
+  // evaluated at every step, from a copy of the full list.
+  const Outcome plain = run(volume(0.003));
+  const Outcome spans = run(volume(0.003, {"integrator.span_max_periods=16", "integrator.span_tolerance=1e-30", "integrator.span_abs_tolerance=0"}));
+  EXPECT_GT(plain.merges, 0);
+  EXPECT_EQ(spans.merges, plain.merges);
+  EXPECT_EQ(spans.evaluations, plain.evaluations);
+  EXPECT_EQ(spans.hash, plain.hash);
+}
+
+TEST(EffectSpans, SaveEvaluationsAndStayCloseToThePlainScheme) {
+  // The 145 dB volume in the oseen convention, which merges rarely (a merge sends every row that
+  // reads the merged particle back to one-period spans), 42 periods.
+  auto def = [](const std::vector<std::string>& extra) {
+    std::vector<std::string> sets{"wake.tangential=oseen", "wake.cutoff_factor=300", "integrator.scheme=averaged",
+                                  "integrator.predictor=history", "integrator.corrections=2", "run.t_end=0.03"};
+    sets.insert(sets.end(), extra.begin(), extra.end());
+    return load_case(kFlyash, sets);
+  };
+  const Outcome plain = run(def({}));
+  const Outcome spans = run(def({"integrator.span_max_periods=16", "integrator.span_tolerance=0.1"}));
+  EXPECT_LT(spans.evaluations * 10, plain.evaluations * 7) << spans.evaluations << " of " << plain.evaluations;
+  // Positions of the particles that merged in neither run, against their drift relative to the
+  // mean (the box is far larger than any displacement here: no image is needed).
+  double err2 = 0.0, drift2 = 0.0;
+  Vec3 mean{};
+  std::size_t n = 0;
+  for (const auto& [id, a] : plain.at) mean = mean + (a.first - plain.start.at(id));
+  mean = (1.0 / static_cast<double>(plain.at.size())) * mean;
+  for (const auto& [id, a] : plain.at) {
+    const auto b = spans.at.find(id);
+    if (b == spans.at.end() || b->second.second != a.second) continue;
+    const Vec3 e = b->second.first - a.first, d = a.first - plain.start.at(id) - mean;
+    err2 += dot(e, e);
+    drift2 += dot(d, d);
+    ++n;
+  }
+  ASSERT_GT(n, 300u);
+  EXPECT_LT(std::sqrt(err2 / drift2), 0.02) << "rms error " << std::sqrt(err2 / n) << " m";
+}
+
+TEST(EffectSpans, IndependentOfThreadCountAndResumable) {
+  CaseDef def = volume(0.004, {"integrator.span_max_periods=16", "integrator.span_tolerance=0.03"});
+  std::uint64_t hash[2];
+  for (int k = 0; k < 2; ++k) {
+    omp_set_num_threads(k + 1);
+    hash[k] = run(def).hash;
+  }
+  omp_set_num_threads(1);
+  EXPECT_EQ(hash[0], hash[1]);
+  // The spans and kept effects travel in the checkpoint (AVG-03): a resume that lost them would
+  // evaluate every particle at its first step and differ.
+  const auto full = expect_resume_equals_uninterrupted(def, 2, 4, "sonodem_test_resume_spans");
+  std::filesystem::remove_all(full.parent_path());
+}
+
+TEST(EffectSpans, PairMeetsAtTheTimeOfThePlainScheme) {
+  const auto plain = run_pair(load_case(kPairs, {"integrator.scheme=averaged"}));
+  const auto spans = run_pair(load_case(
+      kPairs, {"integrator.scheme=averaged", "integrator.span_max_periods=16", "integrator.span_tolerance=0.03"}));
+  ASSERT_TRUE(plain.agglomerated);
+  ASSERT_TRUE(spans.agglomerated);
+  EXPECT_NEAR(spans.t_agg_s, plain.t_agg_s, 0.01 * plain.t_agg_s);
+}
+
+TEST(EffectSpans, BadSettingsAreRefusedByName) {
+  const std::string zero = error_of([] { volume(0.01, {"integrator.span_tolerance=0"}); });
+  EXPECT_NE(zero.find("integrator.span_tolerance"), std::string::npos) << zero;
+  const std::string none = error_of([] { volume(0.01, {"integrator.span_max_periods=0"}); });
+  EXPECT_NE(none.find("integrator.span_max_periods"), std::string::npos) << none;
+}
+
+TEST(NeighbourList, CopyRowsKeepsOnlyTheChosenRows) {
+  NeighbourList all;
+  all.build_all_pairs(4);
+  NeighbourList some;
+  some.copy_rows(all, {1, 0, 0, 1});
+  ASSERT_EQ(some.particles(), 4u);
+  EXPECT_EQ(some.end(0) - some.begin(0), 3u);
+  EXPECT_EQ(some.end(1), some.begin(1));
+  EXPECT_EQ(some.end(2), some.begin(2));
+  for (std::uint32_t k = some.begin(3), m = all.begin(3); k < some.end(3); ++k, ++m)
+    EXPECT_EQ(some.partner(k), all.partner(m));
+  EXPECT_EQ(some.entries(), 6u);
+}
