@@ -46,12 +46,13 @@ namespace {
 // One acoustic period per iteration, resolved (250 steps) or period-averaged (one step of one or
 // more periods) side by side (issue 8): periods and particle-periods per second, and pair
 // evaluations per period, the figure the averaged scheme is meant to cut.
-void run_periods(benchmark::State& state, const std::string& file, std::vector<std::string> sets) {
+// warm_up: periods before the timing (the list's first build; the spans' growth from one period).
+void run_periods(benchmark::State& state, const std::string& file, std::vector<std::string> sets, int warm_up = 2) {
   sets.push_back("run.t_end=1.0");
   const CaseDef def = load_case(SONODEM_SOURCE_DIR "/examples/flyash/" + file, sets);
   Simulation sim = make_volume_simulation(def);
   const auto ticks_per_period = std::max<std::int64_t>(1, std::llround(1.0 / (def.acoustic.frequency * sim.dt())));
-  while (sim.counters().steps < 2 * ticks_per_period) sim.step();  // first list build out of the timing
+  while (sim.counters().steps < warm_up * ticks_per_period) sim.step();
   const auto evals0 = sim.counters().pair_evaluations;
   const auto ticks0 = sim.counters().steps;
   double particle_periods = 0.0;
@@ -90,3 +91,18 @@ static void BM_Period142dB2664_AveragedHistoryOneCorrection(benchmark::State& s)
               {"wake.tangential=oseen", "integrator.scheme=averaged", "integrator.predictor=history", "integrator.corrections=1"});
 }
 BENCHMARK(BM_Period142dB2664_AveragedHistoryOneCorrection)->Unit(benchmark::kMillisecond)->MinTime(3.0);
+// The setting of the volume studies (history, 2 corrections), without and with per-particle effect
+// spans (docs/averaged.md 3), both after 30 periods (the spans have grown by then).
+static void BM_Period142dB2664_AveragedHistoryTwoCorrections(benchmark::State& s) {
+  run_periods(s, "142dB_2664_a432.toml",
+              {"wake.tangential=oseen", "integrator.scheme=averaged", "integrator.predictor=history", "integrator.corrections=2"},
+              30);
+}
+BENCHMARK(BM_Period142dB2664_AveragedHistoryTwoCorrections)->Unit(benchmark::kMillisecond)->MinTime(3.0);
+static void BM_Period142dB2664_AveragedHistoryTwoCorrectionsSpans(benchmark::State& s) {
+  run_periods(s, "142dB_2664_a432.toml",
+              {"wake.tangential=oseen", "integrator.scheme=averaged", "integrator.predictor=history", "integrator.corrections=2",
+               "integrator.span_max_periods=16", "integrator.span_tolerance=0.1"},
+              30);
+}
+BENCHMARK(BM_Period142dB2664_AveragedHistoryTwoCorrectionsSpans)->Unit(benchmark::kMillisecond)->MinTime(3.0);
