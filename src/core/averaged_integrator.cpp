@@ -346,9 +346,10 @@ void AveragedIntegrator::keep_effects(const Simulation& sim) {
   spans_.store(p, owned_, sim.physics().gas.viscosity, [&](std::size_t i) -> const float* {
     const std::int64_t m = close_.slot(i);
     if (m < 0) return &per_phase_[i * nq * kPerPhase];
+    // A close-pair member keeps its other pairs' part, less the body forces as per_phase_.
     const double body = p.mass(i) * states_.body_acceleration(p.density[i]);
-    for (std::size_t k = 0; k < nq * kPerPhase; ++k)
-      far[k] = static_cast<float>(close_base_[static_cast<std::size_t>(m) * nq * kPerPhase + k] - (k % 6 == 5 ? body : 0.0));
+    const double* base = &close_base_[static_cast<std::size_t>(m) * nq * kPerPhase];
+    for (std::size_t k = 0; k < nq * kPerPhase; ++k) far[k] = static_cast<float>(base[k] - (k % 6 == 5 ? body : 0.0));
     return far.data();
   });
 }
@@ -401,7 +402,8 @@ std::int64_t AveragedIntegrator::advance(Simulation& sim, std::int64_t max_ticks
   find_owned(sim);
   if (spans_.enabled()) {
     if (sim.work_share())
-      throw std::runtime_error("integrator.span_max_periods > 1 runs on one process only (docs/averaged.md 3): run without mpirun or set it to 1");
+      throw std::runtime_error(
+          "integrator.span_max_periods > 1 runs on one process only (docs/averaged.md 3): set it to 1 under MPI");
     spans_.begin_step(sim.particles(), sim.neighbour_list(), close_, periods);
     repredicted_.clear();
     for (const std::uint32_t i : owned_)

@@ -13,7 +13,9 @@
 // (`corrections` passes) re-evaluates the effects on the path and deviation the last pass gave: the period average of the drag
 // response, the correlation of the Oseen drag coefficient with the oscillating wake and the drift
 // inertia all follow from that integration. Contacts: the closest approach of the relative path
-// (mean drift plus relative oscillation) sampled along the step.
+// (mean drift plus relative oscillation) sampled along the step. With per-particle effect spans
+// (effect_spans.hpp) only the rows of the particles whose span ends are evaluated; the others
+// integrate with their extrapolated effects.
 #include <cstdint>
 #include <unordered_map>
 #include <vector>
