@@ -113,6 +113,12 @@ stop_and_resume "$work/hist1" "$work/hist_stop" "history predictor" "${hist[@]}"
 echo "history predictor on 1 and 2 ranks${serial:+ and the single-machine build}: identical; stopped on 2, resumed on 3: identical"
 passed=$((passed + 1))
 
+# Per-particle effect spans (docs/averaged.md 3) run on one process only: refused on 2 ranks, by name.
+set +e; out=$("${mpi[@]}" -np 2 "$prog" run "$case" -o "$work/spans" -q "${avg[@]}" --set integrator.span_max_periods=16 2>&1); rc=$?; set -e
+{ [ "$rc" -ne 0 ] && grep -q "integrator.span_max_periods = 16" <<< "$out"; } || { echo "FAIL: effect spans on 2 ranks (exit $rc): $out"; exit 1; }
+echo "effect spans on 2 ranks: refused (exit $rc), naming the key"
+passed=$((passed + 1))
+
 # A real SIGTERM to one rank process of 4 (not to mpirun): all stop with a checkpoint.
 "${mpi[@]}" -np 4 "$prog" run "$case" -o "$work/term" -q "${sets[@]}" --set run.t_end=0.2 > "$work/term.log" 2>&1 &
 launcher=$!
