@@ -2,7 +2,8 @@
 # The averaged and the resolved scheme side by side in one run: the 145 dB, 333-particle fly-ash
 # volume to T_END (default 0.2 s), wall time, pair evaluations and N/N0 of each; the averaged
 # scheme once per value in CORRECTIONS (integrator.corrections, default "3": the default only; "hK":
-# the history predictor with K corrections, docs/averaged.md 2).
+# the history predictor with K corrections, docs/averaged.md 2; "hKsT": the same with per-particle
+# effect spans of at most 16 periods and span_tolerance T, docs/averaged.md 3).
 # Usage: bench/averaged_vs_resolved.sh [SONODEM] [T_END] [CONVENTION] [CORRECTIONS...]
 set -euo pipefail
 prog=${1:-build/sonodem}
@@ -28,7 +29,11 @@ run() {  # label, then the --set arguments
 }
 run exponential --set integrator.scheme=exponential
 for k in "${corrections[@]}"; do
-  if [[ $k == h* ]]; then
+  if [[ $k =~ ^h([0-9]+)s(.+)$ ]]; then
+    run "averaged-$k" --set integrator.scheme=averaged --set integrator.predictor=history \
+      --set integrator.corrections="${BASH_REMATCH[1]}" --set integrator.span_max_periods=16 \
+      --set integrator.span_tolerance="${BASH_REMATCH[2]}"
+  elif [[ $k == h* ]]; then
     run "averaged-$k" --set integrator.scheme=averaged --set integrator.predictor=history --set integrator.corrections="${k#h}"
   else
     run "averaged-c$k" --set integrator.scheme=averaged --set integrator.corrections="$k"
