@@ -71,6 +71,7 @@ std::unique_ptr<Integrator> make_integrator(const CaseDef& def, const PhysicsSet
   p.spans.max_periods = static_cast<int>(def.integrator.span_max_periods);
   p.spans.relative_tolerance = def.integrator.span_tolerance;
   p.spans.absolute_tolerance_m_s = def.integrator.span_abs_tolerance;
+  p.spans.coast = def.integrator.span_coast;
   return std::make_unique<AveragedIntegrator>(p, physics);
 }
 

@@ -59,12 +59,20 @@ void record_path(float* e, double w, const double o[3], const double dv[3], cons
   }
 }
 
+// Coasting needs the history predictor: a coasting particle is placed on the path its slot of
+// per_phase_ holds, and only the history predictor keeps one there.
+SpanParams coasting_with(const AveragedParams& p) {
+  SpanParams s = p.spans;
+  s.coast = s.coast && p.predictor == Predictor::history;
+  return s;
+}
+
 }  // namespace
 
 AveragedIntegrator::AveragedIntegrator(const AveragedParams& params, const PhysicsSet& physics)
     : params_(params),
       states_(physics, 12, params.state_class_width),
-      spans_(params.spans, static_cast<std::size_t>(params.phase_points)) {}
+      spans_(coasting_with(params), static_cast<std::size_t>(params.phase_points)) {}
 
 const double* AveragedIntegrator::phase_table(const PeriodicState& s, double period) {
   auto [it, fresh] = tables_.try_emplace(&s);
@@ -259,8 +267,10 @@ void AveragedIntegrator::integrate(Simulation& sim, int periods, bool commit, bo
     }
     double dvx = dvx_[i], dvy = dvy_[i], dvz = dvz_[i], ox = 0.0, oy = 0.0, oz = 0.0;
     const int last = commit ? periods : mid_hi + 1;  // a prediction needs only the middle period
+    double last_start[3] = {0.0, 0.0, 0.0};
     for (int m = 0; m < last; ++m) {
       const double px0 = ox, py0 = oy, pz0 = oz;  // displacement at the period start
+      last_start[0] = px0; last_start[1] = py0; last_start[2] = pz0;
       for (std::size_t f = 0; f < ns; ++f) {
         const std::size_t q = f / sub, k = f % sub;
         const float* r = effects[f];
@@ -311,6 +321,9 @@ void AveragedIntegrator::integrate(Simulation& sim, int periods, bool commit, bo
     if (member >= 0)  // its path at the sub-points, or after the last pass its contact path
       std::copy(own_fine, own_fine + n_stored * 6, &fine_[static_cast<std::size_t>(member) * n_stored * 6]);
     if (!commit) return;
+    if (!chord_.empty()) {  // the deviation's displacement over the last period (effect_spans.hpp)
+      chord_[3 * i] = ox - last_start[0]; chord_[3 * i + 1] = oy - last_start[1]; chord_[3 * i + 2] = oz - last_start[2];
+    }
     const double vx0 = tab[4 * nq], vz0 = tab[4 * nq + 1];
     const double span = periods * period;  // [s]
     p.x[i] += s.mean_x() * span + ox; p.y[i] += oy; p.z[i] += s.mean_z() * span + oz;
@@ -322,7 +335,8 @@ void AveragedIntegrator::integrate(Simulation& sim, int periods, bool commit, bo
   };
   // A prediction again for a particle that keeps its effects (effect_spans.hpp) would give the
   // path it has: only its first one is made (a close-pair member's slots of fine_ hold effects again).
-  const std::vector<std::uint32_t>& rows = all || !spans_.enabled() ? owned_ : repredicted_;
+  const std::vector<std::uint32_t>& rows = !spans_.enabled() ? owned_ : all ? integrated_ : repredicted_;
+  if (commit && spans_.enabled()) chord_.assign(3 * n, 0.0);
   const std::size_t n_rows = rows.size();
   if (n_rows >= kParallelThreshold) {
 #pragma omp parallel
@@ -335,8 +349,35 @@ void AveragedIntegrator::integrate(Simulation& sim, int periods, bool commit, bo
     Scratch own = scratch();
     for (std::size_t k = 0; k < n_rows; ++k) one(rows[k], own);
   }
+  if (commit && spans_.enabled()) coast_and_record(sim, periods);
   share_owned(sim, commit, writes_path);
   if (keep) history_.keep(p, per_phase_, nq * 6);
+}
+
+// The particles that coast this period move by their extrapolated chord; the others' chords and
+// contact paths are recorded for their coasting periods to come (effect_spans.hpp).
+void AveragedIntegrator::coast_and_record(Simulation& sim, int periods) {
+  Particles& p = sim.mutable_particles();
+  const std::size_t nq = static_cast<std::size_t>(params_.phase_points);
+  const double span = periods * sim.dt();  // [s]
+  std::size_t next = 0;                    // integrated_ is a sorted subset of owned_
+  for (const std::uint32_t i : owned_) {
+    const bool integrated = next < integrated_.size() && integrated_[next] == i;
+    if (integrated) ++next;
+    float* path = &path_[i * nq * 3];
+    if (integrated) {
+      if (close_.slot(i) >= 0) continue;  // a member's contact path is in fine_; it never coasts
+      if (periods == 1) spans_.record_motion(i, &chord_[3 * i], path, path_max_[i], sim.dt());
+      else spans_.forget_motion(i);
+      continue;
+    }
+    double chord[3];
+    spans_.coast(i, chord, path, path_max_[i]);
+    const PeriodicState& s = *state_of_[i];
+    p.x[i] += s.mean_x() * span + chord[0];
+    p.y[i] += chord[1];
+    p.z[i] += s.mean_z() * span + chord[2];
+  }
 }
 
 void AveragedIntegrator::keep_effects(const Simulation& sim) {
@@ -406,8 +447,12 @@ std::int64_t AveragedIntegrator::advance(Simulation& sim, std::int64_t max_ticks
           "integrator.span_max_periods > 1 runs on one process only (docs/averaged.md 3): set it to 1 under MPI");
     spans_.begin_step(sim.particles(), sim.neighbour_list(), close_, periods);
     repredicted_.clear();
-    for (const std::uint32_t i : owned_)
-      if (spans_.active(i) || close_.slot(i) >= 0) repredicted_.push_back(i);
+    integrated_.clear();
+    for (const std::uint32_t i : owned_) {
+      const bool member = close_.slot(i) >= 0;
+      if (spans_.active(i) || member) repredicted_.push_back(i);
+      if (!spans_.coasts(i, member)) integrated_.push_back(i);
+    }
   }
   fine_holds_path_ = false;
   sim.capture_step_start();

@@ -114,6 +114,9 @@ class AveragedIntegrator final : public Integrator {
   std::vector<char> matched_;
   EffectSpans spans_;
   std::vector<std::uint32_t> repredicted_;  // own particles evaluated at this step, and close-pair members
+  std::vector<std::uint32_t> integrated_;   // own particles that do not coast (effect_spans.hpp)
+  std::vector<double> chord_;               // per particle: its deviation's displacement over the last period [m]
+  void coast_and_record(Simulation& sim, int periods);
   bool evaluated(std::size_t i) const { return !spans_.enabled() || spans_.active(i); }
   // This step's deviation path within its last period, per (particle, sub-step end): position
   // less the straight chord of the period [m] (3 values); the contact search adds it.

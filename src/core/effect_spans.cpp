@@ -50,6 +50,7 @@ void EffectSpans::begin_step(const Particles& p, const NeighbourList& rows, cons
   for (std::size_t i = 0; i < n; ++i) close_hashes(p, close, i, &close_hash_[2 * i]);
   if (kept_.take(p, width_, block_, matched_)) {
     for (std::size_t i = 0; i < n; ++i) {
+      if (!matched_[i]) std::fill(block(i), block(i) + width_, 0.0f);  // new or merged: nothing kept
       const float* b = &block_[i * width_ + 2 * effects_];
       active_[i] = !matched_[i] || b[kLeft] < due || b[kHash] != close_hash_[2 * i] ||
                    b[kHash + 1] != close_hash_[2 * i + 1];
@@ -130,7 +131,42 @@ void EffectSpans::count_down(int periods) {
     float* extra = block(i) + 2 * effects_;
     extra[kLeft] -= static_cast<float>(periods);
     extra[kAge] += static_cast<float>(periods);
+    motion(i)[kMotionAge] += static_cast<float>(periods);
   }
+}
+
+void EffectSpans::coast(std::size_t i, double chord[3], float* path, double& path_max) const {
+  const float* m = motion(i);
+  for (int k = 0; k < 3; ++k) chord[k] = m[kChord + k] + static_cast<double>(m[kChordSlope + k]) * m[kMotionAge];
+  std::copy(m + kMotion, m + kMotion + path_, path);
+  path_max = m[kPathMax];
+}
+
+void EffectSpans::forget_motion(std::size_t i) { motion(i)[kKnown] = 0.0f; }
+
+void EffectSpans::record_motion(std::size_t i, const double chord[3], const float* path, double path_max,
+                                double period) {
+  float* m = motion(i);
+  const bool slope = m[kKnown] > 0.0f && m[kMotionAge] > 0.0f;
+  if (m[kKnown] > 1.0f && m[kMotionAge] > 1.0f) {
+    // It coasted since: the extrapolated chord's miss bounds its next span as the effects' does.
+    double miss2 = 0.0, size2 = 0.0;
+    for (int k = 0; k < 3; ++k) {
+      const double predicted = m[kChord + k] + static_cast<double>(m[kChordSlope + k]) * m[kMotionAge];
+      miss2 += (chord[k] - predicted) * (chord[k] - predicted);
+      size2 += chord[k] * chord[k];
+    }
+    const double allowed = params_.relative_tolerance * std::sqrt(size2) + params_.absolute_tolerance_m_s * period;
+    if (miss2 > 0.0) cap(i, m[kMotionAge] * std::sqrt(allowed / std::sqrt(miss2)));
+  }
+  for (int k = 0; k < 3; ++k) {
+    m[kChordSlope + k] = slope ? static_cast<float>((chord[k] - m[kChord + k]) / m[kMotionAge]) : 0.0f;
+    m[kChord + k] = static_cast<float>(chord[k]);
+  }
+  m[kPathMax] = static_cast<float>(path_max);
+  m[kMotionAge] = 0.0f;
+  m[kKnown] = slope ? 2.0f : 1.0f;
+  std::copy(path, path + path_, m + kMotion);
 }
 
 }  // namespace sonodem

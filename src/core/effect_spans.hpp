@@ -33,12 +33,14 @@ struct SpanParams {
   // The miss of the extrapolated drift at the end of a span may reach relative |v_eff| + absolute.
   double relative_tolerance = 0.03;
   double absolute_tolerance_m_s = 1e-6;  // [m/s]
+  bool coast = true;  // inactive particles that are not in close pairs coast (see coasts())
 };
 
 class EffectSpans {
  public:
   EffectSpans(const SpanParams& params, std::size_t phase_points)
-      : params_(params), effects_(phase_points * 6), width_(2 * effects_ + kExtra) {}
+      : params_(params), effects_(phase_points * 6), path_(phase_points * 3),
+        width_(2 * effects_ + kExtra + kMotion + path_) {}
   bool enabled() const { return params_.max_periods > 1; }
   const SpanParams& params() const { return params_; }
 
@@ -63,6 +65,24 @@ class EffectSpans {
   void cap(std::size_t i, double periods);
   void keep(const Particles& p) { kept_.keep(p, block_, width_); }
 
+  // Coasting (steps of one period): an inactive particle that is not a close-pair member need not
+  // be integrated at all. Its deviation's displacement over the period, its chord, is extrapolated
+  // linearly from those of its last two integrations (it coasts only when both are known), and its
+  // path off the chord (what the contact search adds) and the history path are those of its last
+  // integration.
+  bool coasts(std::size_t i, bool member) const {
+    return params_.coast && !active_[i] && !member && lead_ == 0.0 && motion(i)[kKnown] > 1.0f;
+  }
+  // Its chord at this period [m] (3), its path off the chord (3 Q floats [m]) and the largest
+  // |offset| of that path [m].
+  void coast(std::size_t i, double chord[3], float* path, double& path_max) const;
+  // After an integration over one period of period_s [s]: particle i's chord [m], its path off the
+  // chord (3 Q floats [m]) and its largest |offset| [m]. After coasting, the miss of its
+  // extrapolated chord bounds its span as the effects' miss does (relative to |chord|, plus the
+  // absolute tolerance times the period).
+  void record_motion(std::size_t i, const double chord[3], const float* path, double path_max, double period_s);
+  void forget_motion(std::size_t i);  // after a step of several periods
+
   void save(std::ostream& out) const { kept_.save(out); }
   void load(std::istream& in) { kept_.load(in); }
 
@@ -75,8 +95,14 @@ class EffectSpans {
   // Periods from the last evaluation to the middle of this step, from a block's extras.
   double elapsed(const float* extra) const { return extra[1] + lead_ - extra[3]; }
   float* block(std::size_t i) { return &block_[i * width_]; }
+  // After the extras: the chord of the last integrated period (3) [m], its slope per period (3),
+  // the path's largest |offset| [m], periods since that integration, what is known (0: nothing,
+  // 1: the chord, 2: its slope as well); then the path off the chord (3 Q).
+  static constexpr std::size_t kMotion = 9, kChord = 0, kChordSlope = 3, kPathMax = 6, kMotionAge = 7, kKnown = 8;
+  const float* motion(std::size_t i) const { return &block_[i * width_ + 2 * effects_ + kExtra]; }
+  float* motion(std::size_t i) { return &block_[i * width_ + 2 * effects_ + kExtra]; }
   SpanParams params_;
-  std::size_t effects_, width_;
+  std::size_t effects_, path_, width_;
   PathHistory kept_;                 // between steps, matched by id and radius
   std::vector<float> block_;         // during a step, in particle order
   std::vector<char> matched_, active_;

@@ -96,6 +96,10 @@ const std::vector<KeySpec>& case_schema() {
        "Averaged scheme: the part of the spans' allowed miss that does not scale with |v_eff| (see "
        "span_tolerance).",
        closed(0.0, 1.0)},
+      {"integrator.span_coast", FIELD(integrator.span_coast), "",
+       "Averaged scheme with spans: a particle between its evaluations (and not in a close pair) coasts: "
+       "its displacement over the period is extrapolated from its last two integrations instead of "
+       "integrated (false: integrated with its extrapolated effects). With the history predictor only."},
       {"integrator.state_class_width", FIELD(integrator.state_class_width), "-",
        "Averaged scheme: width in ln(radius) of the size classes whose particles share one lone periodic state "
        "(0: one state per radius; default 0 for pair cases, 1e-4 for volumes).",

@@ -65,18 +65,17 @@ TEST(EffectSpans, WithoutSlackTheyAreThePlainSchemeBitForBit) {
   EXPECT_EQ(spans.hash, plain.hash);
 }
 
-TEST(EffectSpans, SaveEvaluationsAndStayCloseToThePlainScheme) {
-  // The 145 dB volume in the oseen convention, which merges rarely (a merge sends every row that
-  // reads the merged particle back to one-period spans), 42 periods.
-  auto def = [](const std::vector<std::string>& extra) {
-    std::vector<std::string> sets{"wake.tangential=oseen", "wake.cutoff_factor=300", "integrator.scheme=averaged",
-                                  "integrator.predictor=history", "integrator.corrections=2", "run.t_end=0.03"};
-    sets.insert(sets.end(), extra.begin(), extra.end());
-    return load_case(kFlyash, sets);
-  };
-  const Outcome plain = run(def({}));
-  const Outcome spans = run(def({"integrator.span_max_periods=16", "integrator.span_tolerance=0.1"}));
-  EXPECT_LT(spans.evaluations * 10, plain.evaluations * 7) << spans.evaluations << " of " << plain.evaluations;
+namespace {
+// The 145 dB volume in the oseen convention, which merges rarely (a merge sends every row that
+// reads the merged particle back to one-period spans), to 0.03 s (42 periods).
+CaseDef oseen_volume(const std::vector<std::string>& extra) {
+  std::vector<std::string> sets{"wake.tangential=oseen", "wake.cutoff_factor=300", "integrator.scheme=averaged",
+                                "integrator.predictor=history", "integrator.corrections=2", "run.t_end=0.03"};
+  sets.insert(sets.end(), extra.begin(), extra.end());
+  return load_case(kFlyash, sets);
+}
+
+void expect_close(const Outcome& plain, const Outcome& spans) {
   // Positions of the particles that merged in neither run, against their drift relative to the
   // mean (the box is far larger than any displacement here: no image is needed).
   double err2 = 0.0, drift2 = 0.0;
@@ -95,6 +94,28 @@ TEST(EffectSpans, SaveEvaluationsAndStayCloseToThePlainScheme) {
   ASSERT_GT(n, 300u);
   EXPECT_LT(std::sqrt(err2 / drift2), 0.02) << "rms error " << std::sqrt(err2 / n) << " m";
 }
+}  // namespace
+
+TEST(EffectSpans, SaveEvaluationsAndStayCloseToThePlainScheme) {
+  const Outcome plain = run(oseen_volume({}));
+  for (const char* coast : {"true", "false"}) {
+    SCOPED_TRACE(std::string("span_coast = ") + coast);
+    const Outcome spans = run(oseen_volume({"integrator.span_max_periods=16", "integrator.span_tolerance=0.1",
+                                            std::string("integrator.span_coast=") + coast}));
+    EXPECT_LT(spans.evaluations * 10, plain.evaluations * 7) << spans.evaluations << " of " << plain.evaluations;
+    expect_close(plain, spans);
+  }
+}
+
+TEST(EffectSpans, CoastingIsNotIntegrating) {
+  // Coasting replaces the integration of the inactive particles: another result, not the same one.
+  auto def = [](const char* coast) {
+    return oseen_volume({"integrator.span_max_periods=16", "integrator.span_tolerance=0.1", "run.t_end=0.01",
+                         std::string("integrator.span_coast=") + coast});
+  };
+  EXPECT_NE(run(def("true")).hash, run(def("false")).hash);
+}
+
 
 TEST(EffectSpans, IndependentOfThreadCountAndResumable) {
   CaseDef def = volume(0.004, {"integrator.span_max_periods=16", "integrator.span_tolerance=0.03"});
