@@ -118,18 +118,27 @@ TEST(EffectSpans, CoastingIsNotIntegrating) {
 
 
 TEST(EffectSpans, IndependentOfThreadCountAndResumable) {
-  CaseDef def = volume(0.004, {"integrator.span_max_periods=16", "integrator.span_tolerance=0.03"});
-  std::uint64_t hash[2];
-  for (int k = 0; k < 2; ++k) {
-    omp_set_num_threads(k + 1);
-    hash[k] = run(def).hash;
+  // The dense volume merges at nearly every step; the oseen one keeps long spans and coasts.
+  const CaseDef defs[] = {
+      volume(0.004, {"integrator.span_max_periods=16", "integrator.span_tolerance=0.03"}),
+      oseen_volume({"integrator.span_max_periods=16", "integrator.span_tolerance=0.1", "run.t_end=0.012"})};
+  int k_def = 0;
+  for (const CaseDef& def : defs) {
+    SCOPED_TRACE(k_def);
+    std::uint64_t hash[2];
+    for (int k = 0; k < 2; ++k) {
+      omp_set_num_threads(k + 1);
+      hash[k] = run(def).hash;
+    }
+    omp_set_num_threads(1);
+    EXPECT_EQ(hash[0], hash[1]);
+    // The spans, kept effects and motion travel in the checkpoint (AVG-03): a resume that lost
+    // them would evaluate every particle at its first step and differ.
+    const std::int64_t first = k_def == 0 ? 2 : 5, second = k_def == 0 ? 4 : 10;  // steps (periods)
+    const auto full =
+        expect_resume_equals_uninterrupted(def, first, second, "sonodem_test_resume_spans_" + std::to_string(k_def++));
+    std::filesystem::remove_all(full.parent_path());
   }
-  omp_set_num_threads(1);
-  EXPECT_EQ(hash[0], hash[1]);
-  // The spans and kept effects travel in the checkpoint (AVG-03): a resume that lost them would
-  // evaluate every particle at its first step and differ.
-  const auto full = expect_resume_equals_uninterrupted(def, 2, 4, "sonodem_test_resume_spans");
-  std::filesystem::remove_all(full.parent_path());
 }
 
 TEST(EffectSpans, PairMeetsAtTheTimeOfThePlainScheme) {
