@@ -333,8 +333,9 @@ void AveragedIntegrator::integrate(Simulation& sim, int periods, bool commit, bo
     return Scratch{std::vector<Lone>(nf), std::vector<const float*>(nf), std::vector<std::int64_t>(nf),
                    std::vector<float>(nq * 6), std::vector<float>(n_stored * 6), std::vector<float>(nq * kPerPhase)};
   };
-  // A prediction again for a particle that keeps its effects (effect_spans.hpp) would give the
-  // path it has: only its first one is made (a close-pair member's slots of fine_ hold effects again).
+  // With spans (effect_spans.hpp): a particle that coasts is not integrated at all; one that
+  // keeps its effects gets its first prediction only, as another would give the path it has (a
+  // close-pair member's slots of fine_ hold effects again, so it is predicted in every pass).
   const std::vector<std::uint32_t>& rows = !spans_.enabled() ? owned_ : all ? integrated_ : repredicted_;
   if (commit && spans_.enabled()) chord_.assign(3 * n, 0.0);
   const std::size_t n_rows = rows.size();
@@ -352,47 +353,6 @@ void AveragedIntegrator::integrate(Simulation& sim, int periods, bool commit, bo
   if (commit && spans_.enabled()) coast_and_record(sim, periods);
   share_owned(sim, commit, writes_path);
   if (keep) history_.keep(p, per_phase_, nq * 6);
-}
-
-// The particles that coast this period move by their extrapolated chord; the others' chords and
-// contact paths are recorded for their coasting periods to come (effect_spans.hpp).
-void AveragedIntegrator::coast_and_record(Simulation& sim, int periods) {
-  Particles& p = sim.mutable_particles();
-  const std::size_t nq = static_cast<std::size_t>(params_.phase_points);
-  const double span = periods * sim.dt();  // [s]
-  std::size_t next = 0;                    // integrated_ is a sorted subset of owned_
-  for (const std::uint32_t i : owned_) {
-    const bool integrated = next < integrated_.size() && integrated_[next] == i;
-    if (integrated) ++next;
-    float* path = &path_[i * nq * 3];
-    if (integrated) {
-      if (close_.slot(i) >= 0) continue;  // a member's contact path is in fine_; it never coasts
-      if (periods == 1) spans_.record_motion(i, &chord_[3 * i], path, path_max_[i], sim.dt());
-      else spans_.forget_motion(i);
-      continue;
-    }
-    double chord[3];
-    spans_.coast(i, chord, path, path_max_[i]);
-    const PeriodicState& s = *state_of_[i];
-    p.x[i] += s.mean_x() * span + chord[0];
-    p.y[i] += chord[1];
-    p.z[i] += s.mean_z() * span + chord[2];
-  }
-}
-
-void AveragedIntegrator::keep_effects(const Simulation& sim) {
-  const Particles& p = sim.particles();
-  const std::size_t nq = static_cast<std::size_t>(params_.phase_points);
-  std::vector<float> far(nq * kPerPhase);
-  spans_.store(p, owned_, sim.physics().gas.viscosity, [&](std::size_t i) -> const float* {
-    const std::int64_t m = close_.slot(i);
-    if (m < 0) return &per_phase_[i * nq * kPerPhase];
-    // A close-pair member keeps its other pairs' part, less the body forces as per_phase_.
-    const double body = p.mass(i) * states_.body_acceleration(p.density[i]);
-    const double* base = &close_base_[static_cast<std::size_t>(m) * nq * kPerPhase];
-    for (std::size_t k = 0; k < nq * kPerPhase; ++k) far[k] = static_cast<float>(base[k] - (k % 6 == 5 ? body : 0.0));
-    return far.data();
-  });
 }
 
 bool AveragedIntegrator::predict_from_history(const Particles& p, int periods, double period) {
@@ -441,19 +401,7 @@ std::int64_t AveragedIntegrator::advance(Simulation& sim, std::int64_t max_ticks
   look_up_states(sim.particles(), sim.dt());
   select_close_pairs(sim);
   find_owned(sim);
-  if (spans_.enabled()) {
-    if (sim.work_share())
-      throw std::runtime_error(
-          "integrator.span_max_periods > 1 runs on one process only (docs/averaged.md 3): set it to 1 under MPI");
-    spans_.begin_step(sim.particles(), sim.neighbour_list(), close_, periods);
-    repredicted_.clear();
-    integrated_.clear();
-    for (const std::uint32_t i : owned_) {
-      const bool member = close_.slot(i) >= 0;
-      if (spans_.active(i) || member) repredicted_.push_back(i);
-      if (!spans_.coasts(i, member)) integrated_.push_back(i);
-    }
-  }
+  if (spans_.enabled()) begin_spans(sim, periods);
   fine_holds_path_ = false;
   sim.capture_step_start();
   evaluate_phases(sim, periods, predict_from_history(sim.particles(), periods, sim.dt()));
@@ -494,7 +442,7 @@ void AveragedIntegrator::load(std::istream& in, Simulation& sim) {
   sim.neighbour_strategy().restore_built_margin(margin);
   history_ = PathHistory{};
   if (v2) history_.load(in);  // AVG-01 (no history): the next step predicts on the straight drift
-  spans_ = EffectSpans(params_.spans, static_cast<std::size_t>(params_.phase_points));
+  spans_ = EffectSpans(coasting_with(params_), static_cast<std::size_t>(params_.phase_points));
   if (v3) spans_.load(in);  // before AVG-03: every particle is evaluated at the next step
 }
 
