@@ -118,10 +118,13 @@ TEST(EffectSpans, CoastingIsNotIntegrating) {
 
 
 TEST(EffectSpans, IndependentOfThreadCountAndResumable) {
-  // The dense volume merges at nearly every step; the oseen one keeps long spans and coasts.
+  // The dense volume merges at nearly every step; the oseen one keeps long spans and coasts, and
+  // with the straight predictor it keeps them without coasting.
   const CaseDef defs[] = {
       volume(0.004, {"integrator.span_max_periods=16", "integrator.span_tolerance=0.03"}),
-      oseen_volume({"integrator.span_max_periods=16", "integrator.span_tolerance=0.1", "run.t_end=0.012"})};
+      oseen_volume({"integrator.span_max_periods=16", "integrator.span_tolerance=0.1", "run.t_end=0.012"}),
+      oseen_volume({"integrator.span_max_periods=16", "integrator.span_tolerance=0.1", "run.t_end=0.012",
+                    "integrator.predictor=straight"})};
   int k_def = 0;
   for (const CaseDef& def : defs) {
     SCOPED_TRACE(k_def);
