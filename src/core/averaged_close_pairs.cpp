@@ -100,16 +100,15 @@ void AveragedIntegrator::evaluate_close(Simulation& sim, std::size_t q, int peri
   const double tq = phase_time(q, nq, period);
   evaluate(t0 + tq, ps.field.velocity(t0 + tq), close);
   close_base_.resize(6 * members.size() * nq);
-  std::vector<float> kept;
   for (std::size_t m = 0; m < members.size(); ++m) {  // the owners' members (their rows)
     const std::uint32_t i = members[m];
     if (!mine(i)) continue;
     double* b = &close_base_[(m * nq + q) * 6];
     const double body = p.mass(i) * states_.body_acceleration(p.density[i]);
     if (!evaluated(i)) {  // its other pairs' part is the one it keeps (effect_spans.hpp), less the body forces
-      kept.resize(nq * kPerPhase);
-      spans_.effects_now(i, kept.data());
-      for (int c = 0; c < 6; ++c) b[c] = kept[q * kPerPhase + c];
+      float kept[kPerPhase];
+      spans_.effects_now(i, q, kept);
+      for (std::size_t c = 0; c < kPerPhase; ++c) b[c] = kept[c];
       b[5] += body;
       float* r = &per_phase_[(i * nq + q) * kPerPhase];  // its effects at the phase point
       r[0] = static_cast<float>(b[0] + close.wx[i]); r[1] = static_cast<float>(b[1] + close.wy[i]);

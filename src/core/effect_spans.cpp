@@ -78,6 +78,13 @@ void EffectSpans::effects_now(std::size_t i, float* out) const {
   for (std::size_t k = 0; k < effects_; ++k) out[k] = static_cast<float>(b[k] + slope[k] * t);
 }
 
+void EffectSpans::effects_now(std::size_t i, std::size_t q, float* out) const {
+  const float* b = &block_[i * width_ + q * 6];
+  const float* slope = b + effects_;
+  const double t = elapsed(&block_[i * width_ + 2 * effects_]);
+  for (std::size_t k = 0; k < 6; ++k) out[k] = static_cast<float>(b[k] + slope[k] * t);
+}
+
 void EffectSpans::store(const Particles& p, const std::vector<std::uint32_t>& which, double viscosity,
                         const std::function<const float*(std::size_t)>& effects_of) {
   const std::size_t nq = effects_ / 6;

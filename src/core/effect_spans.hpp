@@ -55,6 +55,8 @@ class EffectSpans {
   // The effects an inactive particle integrates with at this step: per phase point w (3) [m/s],
   // F (3) [N] (less the body forces), into out (6 Q floats).
   void effects_now(std::size_t i, float* out) const;
+  // The same at phase point q only (6 floats).
+  void effects_now(std::size_t i, std::size_t q, float* out) const;
   // After the last evaluation of a step: each active particle i of `which` stores the effects
   // that effects_of(i) points to (6 floats per phase point) and gets its span.
   void store(const Particles& p, const std::vector<std::uint32_t>& which, double viscosity_pa_s,
