@@ -65,7 +65,6 @@ class AveragedIntegrator final : public Integrator {
   std::int64_t next_periods() const { return next_periods_; }
   PeriodicStates& states() { return states_; }
   const ClosePairs& close_pairs() const { return close_; }  // those of the last step
-  const EffectSpans& spans() const { return spans_; }
 
  private:
   void look_up_states(const Particles& p, double period_s);

@@ -10,7 +10,8 @@ namespace {
 // Offsets after the effects and slopes; kLead: the evaluation's time in its step [periods].
 constexpr std::size_t kLeft = 0, kAge = 1, kSloped = 2, kLead = 3, kHash = 4;
 
-// The drift the effects drive [m/s] (period mean of w + F / C, C the Stokes coefficient [N s/m]).
+// The drift the effects drive [m/s]: the period mean of w + F / C, with C = 6 pi eta R the Stokes
+// drag coefficient [N s/m] (docs/model.md 4) as the estimate of the particle's response.
 void drift_of(const float* e, std::size_t nq, double inv_c, double v[3]) {
   v[0] = v[1] = v[2] = 0.0;
   for (std::size_t q = 0; q < nq; ++q)
@@ -67,7 +68,6 @@ void EffectSpans::begin_step(const Particles& p, const NeighbourList& rows, cons
     block_.assign(n * width_, 0.0f);
     matched_.assign(n, 0);
   }
-  active_count_ = static_cast<std::size_t>(std::count(active_.begin(), active_.end(), 1));
   active_rows_.copy_rows(rows, active_);
 }
 

@@ -42,14 +42,12 @@ class EffectSpans {
       : params_(params), effects_(phase_points * 6), path_(phase_points * 3),
         width_(2 * effects_ + kExtra + kMotion + path_) {}
   bool enabled() const { return params_.max_periods > 1; }
-  const SpanParams& params() const { return params_; }
 
   // At the start of a step of `periods` periods, after the neighbour update: takes the kept spans
   // back in p's order and marks the particles to evaluate (see above); `rows` is the step's list.
   // The effects of the others are extrapolated to the step's middle period.
   void begin_step(const Particles& p, const NeighbourList& rows, const ClosePairs& close, int periods);
   bool active(std::size_t i) const { return active_[i] != 0; }
-  std::size_t active_count() const { return active_count_; }
   // The rows of the active particles (the others empty).
   const NeighbourList& active_rows() const { return active_rows_; }
   // The effects an inactive particle integrates with at this step: per phase point w (3) [m/s],
@@ -109,7 +107,6 @@ class EffectSpans {
   std::vector<float> block_;         // during a step, in particle order
   std::vector<char> matched_, active_;
   std::vector<float> close_hash_;    // this step's two hashes per particle
-  std::size_t active_count_ = 0;
   double lead_ = 0.0;
   NeighbourList active_rows_;
 };
