@@ -145,12 +145,32 @@ TEST(EffectSpans, IndependentOfThreadCountAndResumable) {
 }
 
 TEST(EffectSpans, PairMeetsAtTheTimeOfThePlainScheme) {
-  const auto plain = run_pair(load_case(kPairs, {"integrator.scheme=averaged"}));
-  const auto spans = run_pair(load_case(
-      kPairs, {"integrator.scheme=averaged", "integrator.span_max_periods=16", "integrator.span_tolerance=0.03"}));
+  // Straight predictor: spans with integration; history predictor: they coast as well (steps of
+  // one period at the start and near contact), bounded by the miss of the extrapolated chord.
+  for (const char* predictor : {"straight", "history"}) {
+    SCOPED_TRACE(predictor);
+    const std::string pred = std::string("integrator.predictor=") + predictor;
+    const auto plain = run_pair(load_case(kPairs, {"integrator.scheme=averaged", pred}));
+    const auto spans = run_pair(load_case(kPairs, {"integrator.scheme=averaged", pred, "integrator.span_max_periods=16",
+                                                   "integrator.span_tolerance=0.03"}));
+    ASSERT_TRUE(plain.agglomerated);
+    ASSERT_TRUE(spans.agglomerated);
+    EXPECT_NEAR(spans.t_agg_s, plain.t_agg_s, 0.01 * plain.t_agg_s);
+  }
+}
+
+TEST(EffectSpans, CoastingPairIsBoundedByTheMissOfItsChord) {
+  // Table 1's 5 kHz, 143 um, 14 degree row, where a coasting particle's chord changes fastest:
+  // 0.1 % from the plain scheme, 3.9 % when the chord's miss does not bound the span.
+  const std::vector<std::string> row{"integrator.scheme=averaged", "integrator.predictor=history",
+                                     "acoustic.frequency=5000", "pair.separation=143e-6", "pair.angle=14"};
+  std::vector<std::string> with = row;
+  with.insert(with.end(), {"integrator.span_max_periods=16", "integrator.span_tolerance=0.03"});
+  const auto plain = run_pair(load_case(kPairs, row));
+  const auto spans = run_pair(load_case(kPairs, with));
   ASSERT_TRUE(plain.agglomerated);
   ASSERT_TRUE(spans.agglomerated);
-  EXPECT_NEAR(spans.t_agg_s, plain.t_agg_s, 0.01 * plain.t_agg_s);
+  EXPECT_NEAR(spans.t_agg_s, plain.t_agg_s, 0.015 * plain.t_agg_s);
 }
 
 TEST(EffectSpans, BadSettingsAreRefusedByName) {
