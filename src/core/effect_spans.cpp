@@ -68,7 +68,9 @@ void EffectSpans::begin_step(const Particles& p, const NeighbourList& rows, cons
     block_.assign(n * width_, 0.0f);
     matched_.assign(n, 0);
   }
-  active_rows_.copy_rows(rows, active_);
+  rows_ = &rows;
+  all_active_ = std::find(active_.begin(), active_.end(), 0) == active_.end();
+  if (!all_active_) active_rows_.copy_rows(rows, active_);
 }
 
 void EffectSpans::effects_now(std::size_t i, float* out) const {

@@ -49,7 +49,9 @@ class EffectSpans {
   void begin_step(const Particles& p, const NeighbourList& rows, const ClosePairs& close, int periods);
   bool active(std::size_t i) const { return active_[i] != 0; }
   // The rows of the active particles (the others empty).
-  const NeighbourList& active_rows() const { return active_rows_; }
+  // When every particle is active that is `rows` itself: no copy is made (a copy of the whole
+  // list would double its memory).
+  const NeighbourList& active_rows() const { return all_active_ ? *rows_ : active_rows_; }
   // The effects an inactive particle integrates with at this step: per phase point w (3) [m/s],
   // F (3) [N] (less the body forces), into out (6 Q floats).
   void effects_now(std::size_t i, float* out) const;
@@ -109,6 +111,8 @@ class EffectSpans {
   std::vector<float> close_hash_;    // this step's two hashes per particle
   double lead_ = 0.0;
   NeighbourList active_rows_;
+  const NeighbourList* rows_ = nullptr;  // this step's list
+  bool all_active_ = true;
 };
 
 }  // namespace sonodem
