@@ -7,6 +7,7 @@
 
 namespace sonodem {
 
+using averaged::kParallelThreshold;
 using averaged::kPerPhase;
 using averaged::phase_time;
 
@@ -68,13 +69,14 @@ void AveragedIntegrator::evaluate_close(Simulation& sim, std::size_t q, int peri
   // The members at sub-point k of interval q (drift time drift_t [s], gas velocity u [m/s]).
   auto place_members = [&](std::size_t q, std::size_t k, double drift_t, double u) {
     const std::size_t slot = static_cast<std::size_t>(fine_slot(q, k));
+#pragma omp parallel for schedule(static) if (members.size() >= kParallelThreshold)
     for (std::size_t m = 0; m < members.size(); ++m) {
       const std::uint32_t i = members[m];
       const PeriodicState& s = *state_of_[i];
       const double* tab = fine_table_of_[i] + 4 * slot;
       // The deviation: the last pass's path at the sub-point, else the straight drift there, else
       // (the history's first pass, kept at the Q points only) its value at the phase point.
-      double hd[6];
+      double hd[6] = {};
       if (fine_holds_path_) {  // the path the last pass left in this slot of fine_
         const float* e = &fine_[(m * ns + slot) * 6];
         std::copy(e, e + 6, hd);
@@ -100,6 +102,7 @@ void AveragedIntegrator::evaluate_close(Simulation& sim, std::size_t q, int peri
   const double tq = phase_time(q, nq, period);
   evaluate(t0 + tq, ps.field.velocity(t0 + tq), close);
   close_base_.resize(6 * members.size() * nq);
+#pragma omp parallel for schedule(static) if (members.size() >= kParallelThreshold)
   for (std::size_t m = 0; m < members.size(); ++m) {  // the owners' members (their rows)
     const std::uint32_t i = members[m];
     if (!mine(i)) continue;
@@ -126,6 +129,7 @@ void AveragedIntegrator::evaluate_close(Simulation& sim, std::size_t q, int peri
     const double tf = phase_time(f, nf, period), u = ps.field.velocity(t0 + tf);
     place_members(q, k, tf + 0.5 * (periods - 1) * period, u);
     evaluate(t0 + tf, u, close);
+#pragma omp parallel for schedule(static) if (members.size() >= kParallelThreshold)
     for (std::size_t m = 0; m < members.size(); ++m) {  // the others' slots still hold their paths
       const std::uint32_t i = members[m];
       if (!mine(i)) continue;

@@ -1,13 +1,18 @@
 // The contact search of the period-averaged integrator (docs/averaged.md 4) and the step limit it
 // sets (docs/averaged.md 3).
+#include <omp.h>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
 
 #include "core/averaged_integrator.hpp"
+#include "core/averaged_phase.hpp"
 #include "core/simulation.hpp"
 
 namespace sonodem {
+
+using averaged::kParallelThreshold;
 
 // The deviation path of particle i off its chord at the fraction f of a period (linear between
 // the sub-step ends; zero at the period's ends).
@@ -31,9 +36,15 @@ std::vector<ContactPair> AveragedIntegrator::contacts(const Simulation& sim, dou
   const std::size_t n = p.size();
   const double period = sim.dt(), t_start = sim.time() - periods_ * period;
   const int samples = params_.contact_samples;
-  double allowed = static_cast<double>(params_.max_periods);  // periods for the next step
-  double first = std::numeric_limits<double>::max();
-  std::vector<ContactPair> touching;
+  // What the search finds, per thread: minima and lists, which combine exactly in any order.
+  struct Found {
+    double allowed = 0.0;                 // periods for the next step
+    double first = std::numeric_limits<double>::max();  // time of the first contact [s]
+    std::vector<ContactPair> touching;
+    std::vector<std::uint32_t> capped;    // evaluated at the next step (effect spans)
+  };
+  Found none;
+  none.allowed = static_cast<double>(params_.max_periods);
   if (spans_.enabled()) spans_.count_down(periods_);
   // cos and sin of omega tau at the samples of a period, shared by every pair (one frequency).
   const double omega = n > 0 ? state_of_[0]->omega : 0.0;
@@ -43,7 +54,7 @@ std::vector<ContactPair> AveragedIntegrator::contacts(const Simulation& sim, dou
     cos_at[k] = std::cos(x);
     sin_at[k] = std::sin(x);
   }
-  auto test = [&](std::uint32_t i, std::uint32_t j) {
+  auto test = [&](std::uint32_t i, std::uint32_t j, Found& out) {
     const Vec3 d0 = box.minimum_image(Vec3{st.x[i] - st.x[j], st.y[i] - st.y[j], st.z[i] - st.z[j]});
     const Vec3 move = Vec3{p.x[i] - st.x[i], p.y[i] - st.y[i], p.z[i] - st.z[i]} -
                       Vec3{p.x[j] - st.x[j], p.y[j] - st.y[j], p.z[j] - st.z[j]};
@@ -54,10 +65,10 @@ std::vector<ContactPair> AveragedIntegrator::contacts(const Simulation& sim, dou
     // Next step: the relative drift may close at most gap_fraction of the surface gap.
     const double drift = norm(move) / periods_;  // per period [m]
     const double gap = norm(d1) - contact - swing;
-    if (drift > 0.0) allowed = std::min(allowed, params_.gap_fraction * std::max(gap, 0.0) / drift);
+    if (drift > 0.0) out.allowed = std::min(out.allowed, params_.gap_fraction * std::max(gap, 0.0) / drift);
     if (gap <= 0.0 && spans_.enabled()) {  // within their swing: both are evaluated at the next step
-      spans_.cap(i, 0.0);
-      spans_.cap(j, 0.0);
+      out.capped.push_back(i);
+      out.capped.push_back(j);
     }
     if (!swept_contact(d0, d1, contact + swing)) return;
     // Fine search along the step: mean drift (straight) plus the relative oscillation.
@@ -72,18 +83,35 @@ std::vector<ContactPair> AveragedIntegrator::contacts(const Simulation& sim, dou
         const Vec3 cur = d0 + f * move + Vec3{xi - xj, 0.0, zi - zj} + path_offset(i, tau / period) -
                          path_offset(j, tau / period);
         if (swept_contact(prev, cur, contact)) {
-          touching.push_back({std::min(i, j), std::max(i, j)});
-          first = std::min(first, t_start + m * period + tau);
+          out.touching.push_back({std::min(i, j), std::max(i, j)});
+          out.first = std::min(out.first, t_start + m * period + tau);
           return;
         }
         prev = cur;
       }
   };
-  if (const auto* candidates = sim.contact_candidates()) {
-    for (const ContactPair& c : *candidates) test(c.i, c.j);
+  std::vector<Found> found(1, none);
+  if (const auto* candidates = sim.contact_candidates(); candidates && candidates->size() >= kParallelThreshold) {
+    found.assign(static_cast<std::size_t>(omp_get_max_threads()), none);
+#pragma omp parallel
+    {
+      Found& mine = found[static_cast<std::size_t>(omp_get_thread_num())];
+#pragma omp for schedule(dynamic, 64)
+      for (std::size_t k = 0; k < candidates->size(); ++k) test((*candidates)[k].i, (*candidates)[k].j, mine);
+    }
+  } else if (candidates) {
+    for (const ContactPair& c : *candidates) test(c.i, c.j, found[0]);
   } else {
     for (std::uint32_t i = 0; i < n; ++i)
-      for (std::uint32_t j = i + 1; j < n; ++j) test(i, j);
+      for (std::uint32_t j = i + 1; j < n; ++j) test(i, j, found[0]);
+  }
+  double allowed = none.allowed, first = none.first;
+  std::vector<ContactPair> touching;
+  for (const Found& f : found) {
+    allowed = std::min(allowed, f.allowed);
+    first = std::min(first, f.first);
+    touching.insert(touching.end(), f.touching.begin(), f.touching.end());
+    for (const std::uint32_t i : f.capped) spans_.cap(i, 0.0);
   }
   if (WorkShare* share = sim.work_share()) {  // each rank searched the candidates of its rows (MPI)
     allowed = share->min(allowed);

@@ -15,8 +15,9 @@ using averaged::kPerPhase;
 using averaged::phase_time;
 using averaged::tabulate;
 
+using averaged::kParallelThreshold;
+
 namespace {
-constexpr std::size_t kParallelThreshold = 256;
 // The integrator's block in a checkpoint; AVG-02 adds the path history (AVG-01 still loads).
 // AVG-03 the effect spans (effect_spans.hpp).
 constexpr char kStateTag[8] = "AVG-03";
@@ -162,16 +163,16 @@ void AveragedIntegrator::evaluate_phases(Simulation& sim, int periods, bool on_p
       }
     };
     // Under MPI only the particles the own rows read (the others' phase values are not used).
-    if (list_sources_) {
-      for (const std::uint32_t i : *list_sources_) place(i);
-    } else {
-      for (std::size_t i = 0; i < n; ++i) place(i);
-    }
+    const std::size_t placed = list_sources_ ? list_sources_->size() : n;
+#pragma omp parallel for schedule(static) if (placed >= kParallelThreshold)
+    for (std::size_t k = 0; k < placed; ++k) place(list_sources_ ? (*list_sources_)[k] : k);
     evaluate_effects(sim, spans_.enabled() ? spans_.active_rows() : sim.neighbour_list(), list_sources_, t0 + tq,
                      u, sums);
     if (close_.any()) evaluate_close(sim, q, periods, on_predicted_path, sums);
-    for (const std::uint32_t i : owned_) {  // the others' slots still hold their paths
-      if (!evaluated(i)) continue;          // it integrates with the effects it keeps
+#pragma omp parallel for schedule(static) if (owned_.size() >= kParallelThreshold)
+    for (std::size_t k = 0; k < owned_.size(); ++k) {  // the others' slots still hold their paths
+      const std::uint32_t i = owned_[k];
+      if (!evaluated(i)) continue;  // it integrates with the effects it keeps
       float* r = &per_phase_[(i * nq + q) * kPerPhase];
       // The body forces are in the lone state already: F is what the pair effects add.
       const double body = p.mass(i) * states_.body_acceleration(p.density[i]);
@@ -397,8 +398,9 @@ std::int64_t AveragedIntegrator::advance(Simulation& sim, std::int64_t max_ticks
     const PeriodicState& s = states_.get(radius_m, density);
     return std::pair{s.excursion, s.half_gas_excursion};
   });
-  sim.update_neighbours();  // may reorder the particles
-  look_up_states(sim.particles(), sim.dt());
+  const std::int64_t builds = sim.counters().neighbour_builds;
+  sim.update_neighbours();  // a build reorders the particles
+  if (sim.counters().neighbour_builds != builds) look_up_states(sim.particles(), sim.dt());
   select_close_pairs(sim);
   find_owned(sim);
   if (spans_.enabled()) begin_spans(sim, periods);

@@ -12,6 +12,8 @@ namespace sonodem::averaged {
 // there follow from its size alone and are recomputed (lone_at) rather than stored: 6 doubles per
 // phase point instead of 11 (issue 8, memory).
 constexpr std::size_t kPerPhase = 6;
+// Loops over fewer particles than this stay on one thread: a parallel region costs microseconds.
+constexpr std::size_t kParallelThreshold = 256;
 
 inline double phase_time(std::size_t q, std::size_t nq, double period) {  // [s] after the period start
   return (static_cast<double>(q) + 0.5) * period / static_cast<double>(nq);

@@ -42,7 +42,9 @@ class ClosePairs {
   std::uint64_t pairs() const { return list_.entries(); }
 
  private:
+  static constexpr std::size_t kMinParallelRows = 1024;
   NeighbourList list_;
+  std::vector<NeighbourList> blocks_;  // per-thread rows of select (scratch)
   std::vector<std::uint32_t> members_;
   std::vector<std::int64_t> slot_;
 };

@@ -47,6 +47,17 @@ void for_each_source(const EffectContext& ctx, Fn&& f) {
   }
 }
 
+// The same for an f that only writes the entries of j: shared among the threads once there are
+// enough sources to pay for a parallel region (the values do not depend on the split).
+template <class Fn>
+void for_each_source_parallel(const EffectContext& ctx, Fn&& f) {
+  constexpr std::size_t kMinParallel = 1024;
+  const std::size_t count = ctx.sources ? ctx.sources->size() : ctx.particles.size();
+  const std::uint32_t* list = ctx.sources ? ctx.sources->data() : nullptr;
+#pragma omp parallel for schedule(static) if (count >= kMinParallel)
+  for (std::size_t k = 0; k < count; ++k) f(list ? static_cast<std::size_t>(list[k]) : k);
+}
+
 // What effects add to, per particle (structure of arrays, zeroed before each evaluation).
 struct EffectSums {
   std::vector<double> wx, wy, wz;  // gas-velocity perturbation at i [m/s]

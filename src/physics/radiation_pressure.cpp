@@ -108,7 +108,7 @@ void RadiationPressure<Evaluator>::accumulate(const EffectContext& ctx, EffectSu
   const std::size_t n = p.size();
   const double omega = ctx.field.omega(), amplitude = ctx.field.amplitude();  // [rad/s], [m/s]
   strength_.resize(n);
-  for_each_source(ctx, [&](std::size_t j) {
+  for_each_source_parallel(ctx, [&](std::size_t j) {
     const cd w = amplitude * relative_oscillation(omega, relaxation_time(p.radius[j], p.density[j], ctx.gas));
     strength_[j] = eval_.strength(p.radius[j], w);
   });
@@ -133,7 +133,7 @@ void RadiationPressure<Evaluator>::accumulate(const EffectContext& ctx, EffectSu
     use_kernel = rc2 > 0.0 && eval_.medium.k_acoustic * cutoff_m_ < 0.1 && n > NeighbourList::kPadding;
     if (use_kernel) {
       strength_re_.resize(n); strength_im_.resize(n);
-      for_each_source(ctx, [&](std::size_t j) { strength_re_[j] = strength_[j].real(); strength_im_[j] = strength_[j].imag(); });
+      for_each_source_parallel(ctx, [&](std::size_t j) { strength_re_[j] = strength_[j].real(); strength_im_[j] = strength_[j].imag(); });
       kernel = {nl.packed(), p.x.data(), p.y.data(), p.z.data(),
                 strength_re_.data(), strength_im_.data(), rc2, eval_.medium.delta,
                 viscous_kernel_near_m(eval_.medium.delta), eval_.medium.k_acoustic,

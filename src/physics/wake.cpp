@@ -97,7 +97,7 @@ void Wake::accumulate(const EffectContext& ctx, EffectSums& sums) const {
   const Particles& p = ctx.particles;
   const std::size_t n = p.size();
   eux_.resize(n); euy_.resize(n); euz_.resize(n); k_.resize(n); a0_.resize(n);
-  for_each_source(ctx, [&](std::size_t j) {
+  for_each_source_parallel(ctx, [&](std::size_t j) {
     const WakeSource s = make_wake_source({ctx.slip_x[j], ctx.slip_y[j], ctx.slip_z[j]}, p.radius[j], ctx.drag);
     eux_[j] = s.e_u.x; euy_[j] = s.e_u.y; euz_[j] = s.e_u.z; k_[j] = s.k; a0_[j] = s.a0;
   });
@@ -114,7 +114,7 @@ void Wake::accumulate(const EffectContext& ctx, EffectSums& sums) const {
   records_.resize(8 * n);
   double* rec = records_.data();
   if (n > kShortRow)
-    for_each_source(ctx, [&](std::size_t j) {
+    for_each_source_parallel(ctx, [&](std::size_t j) {
       double* r = rec + 8 * j;
       r[0] = p.x[j]; r[1] = p.y[j]; r[2] = p.z[j];
       r[3] = eux_[j]; r[4] = euy_[j]; r[5] = euz_[j]; r[6] = k_[j]; r[7] = a0_[j];

@@ -296,3 +296,28 @@ TEST(PeriodicState, RelativeSwingBoundsTheRelativeOscillation) {
     EXPECT_LT(bound, a.excursion + other->excursion);
   }
 }
+
+TEST(Averaged, LargeVolumeIndependentOfThreadCount) {
+  // 1200 particles at 142 dB: enough that the source terms, the close-pair selection and its
+  // members (about 290), the placing at the phase points and the contact search (about 580
+  // candidates) are shared among the threads, not only the rows.
+  const std::string case_142 = SONODEM_SOURCE_DIR "/examples/flyash/142dB_2664_a432.toml";
+  const std::vector<std::vector<std::string>> variants = {
+      {"wake.tangential=oseen", "integrator.span_max_periods=16", "integrator.span_tolerance=0.3"},
+      {"wake.tangential=paper", "radiation_pressure.enabled=true"}};
+  for (const auto& extra : variants) {
+    std::vector<std::string> sets{"volume.count=1200", "integrator.scheme=averaged", "integrator.predictor=history",
+                                  "integrator.corrections=1", "run.t_end=0.006"};
+    sets.insert(sets.end(), extra.begin(), extra.end());
+    const CaseDef def = load_case(case_142, sets);
+    std::uint64_t hash[2];
+    for (int k = 0; k < 2; ++k) {
+      omp_set_num_threads(k + 1);
+      Simulation sim = make_volume_simulation(def);
+      sim.run_until(def.t_end());
+      hash[k] = state_hash(sim);
+    }
+    omp_set_num_threads(2);
+    EXPECT_EQ(hash[0], hash[1]) << extra[0];
+  }
+}
