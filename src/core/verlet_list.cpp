@@ -185,7 +185,7 @@ namespace {
 __extension__ typedef __int128 Int128;  // GCC and Clang: sums of up to 2^64 fixed-point values
 struct RebuildParts {
   Int128 sum[3] = {0, 0, 0};
-  double top1 = 0.0, top2 = 0.0, growth = 0.0, margin_growth = 0.0;
+  double top1 = 0.0, top2 = 0.0;  // the two largest takes of the skin [m] (needs_rebuild)
 };
 constexpr double kFixed = 0x1p50;  // fixed-point units per metre
 
@@ -229,30 +229,30 @@ bool VerletCellStrategy::needs_rebuild(const Particles& p) const {
   for (std::size_t i = 0; i < n; ++i) {
     if (!mine(i)) continue;
     const double dx = p.x[i] - ref_x_[i] - mx, dy = p.y[i] - ref_y_[i] - my, dz = p.z[i] - ref_z_[i] - mz;
-    add_top(std::sqrt(dx * dx + dy * dy + dz * dz), part.top1, part.top2);
-    part.growth = std::max(part.growth, p.radius[i] - ref_r_[i]);
+    // What particle i can take of the skin of any of its pairs: its displacement, its radius
+    // growth (contact distances grow by R_i' - R_i + R_j' - R_j) and, averaged integrator, the
+    // growth of its oscillation bounds (a pair margin min(e_i + e_j, h_i + h_j) grows by at most
+    // max(de_i, dh_i) + max(de_j, dh_j)): a merged particle oscillates with its new size.
+    double take = std::sqrt(dx * dx + dy * dy + dz * dz) + std::max(0.0, p.radius[i] - ref_r_[i]);
     if (bounds_ && built_margin_m_ > 0.0 && p.radius[i] != ref_r_[i]) {
-      // A merged particle oscillates with its new size: its pairs' margins may have grown.
       const auto [e0, h0] = bounds_(ref_r_[i], p.density[i]);
       const auto [e1, h1] = bounds_(p.radius[i], p.density[i]);
-      part.margin_growth = std::max({part.margin_growth, e1 - e0, h1 - h0});
+      take += std::max({0.0, e1 - e0, h1 - h0});
     }
+    add_top(take, part.top1, part.top2);
   }
-  double top1 = part.top1, top2 = part.top2, growth = part.growth, margin_growth = part.margin_growth;
+  double top1 = part.top1, top2 = part.top2;
   if (split) {  // maxima combine exactly
-    top1 = top2 = growth = margin_growth = 0.0;
+    top1 = top2 = 0.0;
     for (const RebuildParts& r : gather_all(gather_, part)) {
       add_top(r.top1, top1, top2);
       add_top(r.top2, top1, top2);
-      growth = std::max(growth, r.growth);
-      margin_growth = std::max(margin_growth, r.margin_growth);
     }
   }
-  // Any pair's separation changed by at most top1 + top2; contact distances grew by at most
-  // 2 growth, and pair margins (averaged integrator) by at most 2 margin_growth. 5 % of the skin
-  // is kept for the motion during the coming step (far more than one step moves at 250 steps per
+  // Every pair keeps its reach while the two largest takes fit in the skin. 5 % of the skin is
+  // kept for the motion during the coming step (far more than one step moves at 250 steps per
   // period).
-  return top1 + top2 + 2.0 * (growth + margin_growth) > 0.95 * params_.skin_m || margin_m_ > built_margin_m_;
+  return top1 + top2 > 0.95 * params_.skin_m || margin_m_ > built_margin_m_;
 }
 
 bool VerletCellStrategy::update(Particles& p, const Box& box, NeighbourList& list) {

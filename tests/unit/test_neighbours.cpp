@@ -70,3 +70,50 @@ TEST(NeighbourList, VerletEqualsBruteForceFarBeyondTheBoxEdge) {
     EXPECT_EQ(a, b) << i;
   }
 }
+
+TEST(NeighbourList, VerletRebuildChargesEachParticleItsOwnGrowth) {
+  // With oscillation bounds (averaged integrator, docs/averaged.md 2) a pair is listed within
+  // r_c + skin + min(e_i + e_j, h_i + h_j). A particle that grows (a merge) takes its radius
+  // growth and the growth of its bounds from the skin of its own pairs only: one grown particle
+  // and one displaced one fit where charging the largest growth to every pair would not.
+  const double edge = 2e-3, cutoff = 4e-4, skin = 1e-4;
+  auto bounds = [](double radius_m, double) { return std::pair{50.0 * radius_m, 50.0 * radius_m}; };  // [m]
+  auto setup = [&](Particles& p, VerletCellStrategy& s, NeighbourList& list) {
+    std::mt19937_64 rng(5);
+    std::uniform_real_distribution<double> u(0.0, edge);
+    for (int i = 0; i < 60; ++i) p.push_back({u(rng), u(rng), u(rng)}, {}, 1e-6, 2000, i);
+    s.set_motion_margin(2.0 * 50.0 * 3e-6);  // the largest pair margin the test reaches
+    s.set_oscillation_bounds(bounds);
+    ASSERT_TRUE(s.update(p, Box::cube(edge), list));
+  };
+  {
+    Particles p;
+    VerletCellStrategy s({cutoff, skin});
+    NeighbourList list;
+    setup(p, s, list);
+    p.radius[0] = 1.8e-6;  // bounds +40 um, radius +0.8 um: takes 40.8 um
+    p.x[1] += 2e-5;        // takes 20 um: 60.8 < 95 um (charged to every pair: 102 um)
+    EXPECT_FALSE(s.update(p, Box::cube(edge), list));
+    // Every pair within its current reach is still listed.
+    const Box box = Box::cube(edge);
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      std::vector<char> listed(p.size(), 0);
+      list.for_each_partner(i, [&](std::uint32_t j, const Vec3&) { listed[j] = 1; });
+      for (std::size_t j = 0; j < p.size(); ++j) {
+        if (j == i) continue;
+        const double reach = cutoff + std::min(bounds(p.radius[i], 0).first + bounds(p.radius[j], 0).first,
+                                               bounds(p.radius[i], 0).second + bounds(p.radius[j], 0).second);
+        if (norm(box.minimum_image(p.position(i) - p.position(j))) <= reach) EXPECT_TRUE(listed[j]) << i << ", " << j;
+      }
+    }
+  }
+  {
+    Particles p;
+    VerletCellStrategy s({cutoff, skin});
+    NeighbourList list;
+    setup(p, s, list);
+    p.radius[0] = 2.6e-6;  // takes 81.6 um; with the 20 um of particle 1 more than 95 um
+    p.x[1] += 2e-5;
+    EXPECT_TRUE(s.update(p, Box::cube(edge), list));
+  }
+}
