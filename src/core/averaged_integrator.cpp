@@ -11,11 +11,10 @@
 
 namespace sonodem {
 
+using averaged::kParallelThreshold;
 using averaged::kPerPhase;
 using averaged::phase_time;
 using averaged::tabulate;
-
-using averaged::kParallelThreshold;
 
 namespace {
 // The integrator's block in a checkpoint; AVG-02 adds the path history (AVG-01 still loads).
