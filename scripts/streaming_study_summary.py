@@ -46,15 +46,20 @@ except ImportError:
     print("matplotlib is not installed for this Python: summary.csv written, no plot "
           "(run with /usr/bin/python3 after ./scripts/install-deps.sh)", file=sys.stderr)
     sys.exit(0)
-fig, ax = plt.subplots(figsize=(7, 4.5))
+# Left: the full scale, against the paper's curve; right: the same curves zoomed to their own
+# range, where cutoffs that lose a few per cent apart can be told from each other.
+fig, (ax, zoom) = plt.subplots(1, 2, figsize=(12, 4.5))
+lowest = 1.0
 for a in sorted({k[0] for k in runs}):
     series = [runs[k] for k in sorted(runs) if k[0] == a]
     n = min(len(s) for s in series)
     t = [series[0][i][0] for i in range(n)]
     vals = [[s[i][1] for s in series] for i in range(n)]
     mean = [statistics.mean(v) for v in vals]
-    line, = ax.plot(t, mean, label=f"a = {a} ({len(series)} seeds)")
-    ax.fill_between(t, [min(v) for v in vals], [max(v) for v in vals], color=line.get_color(), alpha=0.2)
+    lowest = min([lowest] + [min(v) for v in vals])
+    for axis in (ax, zoom):
+        line, = axis.plot(t, mean, label=f"a = {a} ({len(series)} seeds)")
+        axis.fill_between(t, [min(v) for v in vals], [max(v) for v in vals], color=line.get_color(), alpha=0.2)
 # The case's sound level and particle count, from a run's case.toml (the runs share the case).
 case_text = next(iter(sorted(out.glob("a*_seed*/case.toml")))).read_text() if runs else ""
 spl = re.search(r"^spl\s*=\s*([0-9.]+)", case_text, re.M)
@@ -62,10 +67,14 @@ count = re.search(r"^count\s*=\s*([0-9]+)", case_text, re.M)
 spl_db = float(spl.group(1)) if spl else 145.0
 if spl_db == 145.0:
     ax.plot([6.0], [0.5], "k*", markersize=10, label="paper, 145 dB: about 0.5 after 6 s")
-ax.set_xlabel("t [s]")
-ax.set_ylabel("N / N0")
+for axis in (ax, zoom):
+    axis.set_xlabel("t [s]")
+    axis.set_ylabel("N / N0")
 ax.set_ylim(0, 1.05)
-ax.set_title(f"{spl_db:g} dB, {count.group(1) if count else '?'} particles, streaming wake: mean and range over seeds" + suffix)
+zoom.set_ylim(lowest - 0.1 * (1.0 - lowest), 1.0 + 0.05 * (1.0 - lowest))
+zoom.set_title("the same, zoomed")
+ax.set_title(f"{spl_db:g} dB, {count.group(1) if count else '?'} particles, streaming wake: mean and range over seeds" + suffix,
+             fontsize=10)
 ax.legend()
 fig.tight_layout()
 fig.savefig(out / "n_over_n0.png", dpi=120)
