@@ -16,9 +16,14 @@ using averaged::kParallelThreshold;
 
 // The deviation path of particle i off its chord at the fraction f of a period (linear between
 // the sub-step ends; zero at the period's ends).
+std::size_t AveragedIntegrator::path_points(std::size_t i) const {
+  // A member's path is kept at the sub-step ends.
+  return static_cast<std::size_t>(params_.phase_points) * (close_.slot(i) >= 0 ? fine_points() : 1);
+}
+
 Vec3 AveragedIntegrator::path_offset(std::size_t i, double f) const {
-  const std::int64_t member = close_.slot(i);  // a member's path is kept at the sub-step ends
-  const std::size_t nq = static_cast<std::size_t>(params_.phase_points) * (member >= 0 ? fine_points() : 1);
+  const std::int64_t member = close_.slot(i);
+  const std::size_t nq = path_points(i);
   const double u = std::clamp(f, 0.0, 1.0) * static_cast<double>(nq);
   const auto q = std::min(static_cast<std::size_t>(u), nq - 1);
   const double w = u - static_cast<double>(q);
@@ -71,24 +76,42 @@ std::vector<ContactPair> AveragedIntegrator::contacts(const Simulation& sim, dou
       out.capped.push_back(j);
     }
     if (!swept_contact(d0, d1, contact + swing)) return;
-    // Fine search along the step: mean drift (straight) plus the relative oscillation.
+    // Fine search along the step: mean drift (straight) plus the relative oscillation, sample by
+    // sample (g = 1 .. periods x samples).
+    auto at = [&](int g) {
+      const int m = (g - 1) / samples, k = (g - 1) % samples + 1;
+      const double tau = period * k / samples;
+      double xi, zi, xj, zj;
+      si.displacement_at(cos_at[k], sin_at[k], xi, zi);
+      sj.displacement_at(cos_at[k], sin_at[k], xj, zj);
+      const double f = (m + static_cast<double>(k) / samples) / periods_;
+      return d0 + f * move + Vec3{xi - xj, 0.0, zi - zj} + path_offset(i, tau / period) - path_offset(j, tau / period);
+    };
+    // The relative position moves at most `step` per sample: the drift, the oscillation's speed
+    // bound, and the slopes of the two deviation paths (linear between their points, each within
+    // path_max of its chord). From a sample at |cur| - contact = room, no point of the next L
+    // segments is within contact while L step < room: they are skipped, and the first segment
+    // that touches, the contact and its time, are those of the search without skipping.
+    const double step = 1.01 * (norm(move) / (periods_ * samples) + relative_speed_bound(si, sj) * period / samples +
+                                2.0 * (path_max_[i] * path_points(i) + path_max_[j] * path_points(j)) / samples);
+    const int total = periods_ * samples;
     Vec3 prev = d0;
-    for (int m = 0; m < periods_; ++m)
-      for (int k = 1; k <= samples; ++k) {
-        const double tau = period * k / samples;
-        double xi, zi, xj, zj;
-        si.displacement_at(cos_at[k], sin_at[k], xi, zi);
-        sj.displacement_at(cos_at[k], sin_at[k], xj, zj);
-        const double f = (m + static_cast<double>(k) / samples) / periods_;
-        const Vec3 cur = d0 + f * move + Vec3{xi - xj, 0.0, zi - zj} + path_offset(i, tau / period) -
-                         path_offset(j, tau / period);
-        if (swept_contact(prev, cur, contact)) {
-          out.touching.push_back({std::min(i, j), std::max(i, j)});
-          out.first = std::min(out.first, t_start + m * period + tau);
-          return;
-        }
-        prev = cur;
+    for (int g = 1; g <= total; ++g) {
+      const Vec3 cur = at(g);
+      if (swept_contact(prev, cur, contact)) {
+        const int m = (g - 1) / samples, k = (g - 1) % samples + 1;
+        out.touching.push_back({std::min(i, j), std::max(i, j)});
+        out.first = std::min(out.first, t_start + m * period + period * k / samples);
+        return;
       }
+      prev = cur;
+      const double room = norm(cur) - contact;
+      if (!(step > 0.0) || room <= 2.0 * step) continue;
+      const double free = std::ceil(room / step) - 1.0;  // segments that cannot touch
+      if (free >= total - g) return;                        // none of the rest can
+      g += static_cast<int>(free);
+      prev = at(g);
+    }
   };
   std::vector<Found> found(1, none);
   if (const auto* candidates = sim.contact_candidates(); candidates && candidates->size() >= kParallelThreshold) {

@@ -124,6 +124,8 @@ class AveragedIntegrator final : public Integrator {
   std::vector<float> path_;              // single precision, as per_phase_
   std::vector<double> path_max_;         // largest |offset| per particle [m]
   Vec3 path_offset(std::size_t i, double period_fraction) const;
+  // The points of i's deviation path in a period (Q, or K Q for a close-pair member).
+  std::size_t path_points(std::size_t i) const;
   // Close pairs (docs/averaged.md 2): the pairs, each member's first-harmonic amplitudes (4 per
   // particle [m]), its deviation held at the phase point (6), and per (member, stored sub-point)
   // the effects (kPerPhase values) with the close pairs evaluated at the sub-point.

@@ -70,6 +70,24 @@ double relative_swing(const PeriodicState& a, const PeriodicState& b) {
   return std::hypot(bound[0] + std::abs(start[0]), bound[1] + std::abs(start[1]));
 }
 
+double relative_speed_bound(const PeriodicState& a, const PeriodicState& b) {
+  // d/dt of (da sin(h x) - db cos(h x)) / (h omega) is da cos(h x) + db sin(h x): amplitude
+  // hypot(da, db) per harmonic and component (a series shorter than the other counts as zero).
+  double bound[2] = {0.0, 0.0};
+  const std::vector<double>* ca[2] = {&a.cx, &a.cz};
+  const std::vector<double>* cb[2] = {&b.cx, &b.cz};
+  for (int c = 0; c < 2; ++c) {
+    const std::size_t terms = std::max(ca[c]->size(), cb[c]->size());
+    auto coef = [](const std::vector<double>& v, std::size_t k) { return k < v.size() ? v[k] : 0.0; };
+    for (std::size_t k = 1; k + 1 < terms; k += 2) {
+      double da = coef(*ca[c], k) - coef(*cb[c], k), db = coef(*ca[c], k + 1) - coef(*cb[c], k + 1);
+      if (c == 0 && k == 1) { da += a.lab_shift_a1 - b.lab_shift_a1; db += a.lab_shift_b1 - b.lab_shift_b1; }
+      bound[c] += std::hypot(da, db);
+    }
+  }
+  return std::hypot(bound[0], bound[1]);
+}
+
 PeriodicStates::PeriodicStates(const PhysicsSet& ps, int harmonics, double class_width)
     : gas_(ps.gas), field_(ps.field), drag_(ps.drag), entrainment_(ps.entrainment), body_(ps.body),
       harmonics_(harmonics), class_width_(class_width) {}

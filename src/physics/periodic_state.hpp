@@ -47,6 +47,9 @@ struct PeriodicState {
 // Bound on |xi_a(t) - xi_b(t)| over the period [m]: the relative oscillation of two particles
 // (the orthokinetic swing), from the difference of their series; zero for equal states.
 double relative_swing(const PeriodicState& a, const PeriodicState& b);
+// Bound on |d/dt (xi_a - xi_b)| over the period [m/s]: the sum of the harmonic amplitudes of the
+// difference of the two velocity series (the contact search's step bound, docs/averaged.md 4).
+double relative_speed_bound(const PeriodicState& a, const PeriodicState& b);
 
 // Computes and caches the periodic state per (radius, density): merged particles take the state of
 // their new size. Deterministic: a state depends only on its key.

@@ -297,6 +297,32 @@ TEST(PeriodicState, RelativeSwingBoundsTheRelativeOscillation) {
   }
 }
 
+TEST(PeriodicState, RelativeSpeedBoundsTheRelativeVelocity) {
+  // The contact search skips the samples that a pair cannot cross to touching at this bound of
+  // |d/dt (xi_a - xi_b)| (docs/averaged.md 4): above the largest finite-difference speed, and
+  // not far above it.
+  const PhysicsSet ps = with_gravity(bare_physics(1400.0, 1.218, DragLaw::oseen));
+  PeriodicStates states(ps);
+  const PeriodicState& a = states.get(0.8e-6, 2236.66);
+  EXPECT_NEAR(relative_speed_bound(a, a), 0.0, 1e-18);
+  for (const double radius : {1.0e-6, 1.65e-6, 6.0e-6}) {
+    const PeriodicState& other = states.get(radius, 2236.66);
+    const int samples = 4096;
+    const double dt = 1.0 / 1400.0 / samples;  // [s]
+    double fastest = 0.0, px = 0.0, pz = 0.0;
+    for (int k = 0; k <= samples; ++k) {
+      double xa, za, xb, zb;
+      a.displacement(k * dt, xa, za);
+      other.displacement(k * dt, xb, zb);
+      if (k > 0) fastest = std::max(fastest, std::hypot(xa - xb - px, za - zb - pz) / dt);
+      px = xa - xb; pz = za - zb;
+    }
+    const double bound = relative_speed_bound(a, other);
+    EXPECT_GE(bound, fastest) << radius;
+    EXPECT_LT(bound, 1.5 * fastest) << radius;
+  }
+}
+
 TEST(Averaged, LargeVolumeIndependentOfThreadCount) {
   // 1200 particles at 142 dB: enough that the source terms, the close-pair selection and its
   // members (about 290), the placing at the phase points and the contact search (about 580
