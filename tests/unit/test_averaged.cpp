@@ -131,25 +131,29 @@ CaseDef dense_averaged(double t_end) {
   return load_case(kFlyash, {"volume.count=200", "volume.concentration=1e14", "wake.cutoff_factor=150",
                              "acoustic.spl=138", "integrator.scheme=averaged", "run.t_end=" + std::to_string(t_end)});
 }
+
+struct ThreadedRun {
+  std::uint64_t hash;
+  std::int64_t merges;
+};
+// The volume of `def` run to its end on `threads` threads (then back to the suite's 2).
+ThreadedRun run_on(const CaseDef& def, int threads) {
+  omp_set_num_threads(threads);
+  Simulation sim = make_volume_simulation(def);
+  sim.run_until(def.t_end());
+  omp_set_num_threads(2);
+  return {state_hash(sim), sim.counters().merges};
+}
 }  // namespace
 
 TEST(Averaged, VolumeStateIndependentOfThreadCount) {
   for (const char* predictor : {"straight", "history"}) {
     CaseDef def = dense_averaged(0.003);
     def.integrator.predictor = predictor;
-    std::uint64_t hash[2];
-    std::int64_t merges[2];
-    for (int k = 0; k < 2; ++k) {
-      omp_set_num_threads(k + 1);
-      Simulation sim = make_volume_simulation(def);
-      sim.run_until(def.t_end());
-      hash[k] = state_hash(sim);
-      merges[k] = sim.counters().merges;
-    }
-    omp_set_num_threads(2);
-    EXPECT_GT(merges[0], 0) << predictor;
-    EXPECT_EQ(merges[0], merges[1]) << predictor;
-    EXPECT_EQ(hash[0], hash[1]) << predictor;
+    const ThreadedRun one = run_on(def, 1), two = run_on(def, 2);
+    EXPECT_GT(one.merges, 0) << predictor;
+    EXPECT_EQ(one.merges, two.merges) << predictor;
+    EXPECT_EQ(one.hash, two.hash) << predictor;
   }
 }
 
@@ -336,14 +340,6 @@ TEST(Averaged, LargeVolumeIndependentOfThreadCount) {
                                   "integrator.corrections=1", "run.t_end=0.006"};
     sets.insert(sets.end(), extra.begin(), extra.end());
     const CaseDef def = load_case(case_142, sets);
-    std::uint64_t hash[2];
-    for (int k = 0; k < 2; ++k) {
-      omp_set_num_threads(k + 1);
-      Simulation sim = make_volume_simulation(def);
-      sim.run_until(def.t_end());
-      hash[k] = state_hash(sim);
-    }
-    omp_set_num_threads(2);
-    EXPECT_EQ(hash[0], hash[1]) << extra[0];
+    EXPECT_EQ(run_on(def, 1).hash, run_on(def, 2).hash) << extra[0];
   }
 }
