@@ -103,7 +103,9 @@ TEST(NeighbourList, VerletRebuildChargesEachParticleItsOwnGrowth) {
         if (j == i) continue;
         const double reach = cutoff + std::min(bounds(p.radius[i], 0).first + bounds(p.radius[j], 0).first,
                                                bounds(p.radius[i], 0).second + bounds(p.radius[j], 0).second);
-        if (norm(box.minimum_image(p.position(i) - p.position(j))) <= reach) EXPECT_TRUE(listed[j]) << i << ", " << j;
+        if (norm(box.minimum_image(p.position(i) - p.position(j))) <= reach) {
+          EXPECT_TRUE(listed[j]) << i << ", " << j;
+        }
       }
     }
   }
