@@ -14,13 +14,13 @@ namespace sonodem {
 
 using averaged::kParallelThreshold;
 
-// The deviation path of particle i off its chord at the fraction f of a period (linear between
-// the sub-step ends; zero at the period's ends).
 std::size_t AveragedIntegrator::path_points(std::size_t i) const {
   // A member's path is kept at the sub-step ends.
   return static_cast<std::size_t>(params_.phase_points) * (close_.slot(i) >= 0 ? fine_points() : 1);
 }
 
+// The deviation path of particle i off its chord at the fraction f of a period (linear between
+// the sub-step ends; zero at the period's ends).
 Vec3 AveragedIntegrator::path_offset(std::size_t i, double f) const {
   const std::int64_t member = close_.slot(i);
   const std::size_t nq = path_points(i);
