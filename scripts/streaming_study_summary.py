@@ -58,7 +58,7 @@ for a in sorted({k[0] for k in runs}):
     mean = [statistics.mean(v) for v in vals]
     lowest = min([lowest] + [min(v) for v in vals])
     for axis in (ax, zoom):
-        line, = axis.plot(t, mean, label=f"a = {a} ({len(series)} seeds)")
+        line, = axis.plot(t, mean, label=f"a = {a} ({len(series)} seed{'' if len(series) == 1 else 's'})")
         axis.fill_between(t, [min(v) for v in vals], [max(v) for v in vals], color=line.get_color(), alpha=0.2)
 # The case's sound level and particle count, from a run's case.toml (the runs share the case).
 case_text = next(iter(sorted(out.glob("a*_seed*/case.toml")))).read_text() if runs else ""
