@@ -14,6 +14,7 @@
 #include "cases/volume.hpp"
 #include "cases/volume_run.hpp"
 #include "core/averaged_integrator.hpp"
+#include "core/averaged_phase.hpp"
 #include "core/path_history.hpp"
 #include "core/verlet_list.hpp"
 #include "run_helpers.hpp"
@@ -135,6 +136,7 @@ CaseDef dense_averaged(double t_end) {
 struct ThreadedRun {
   std::uint64_t hash;
   std::int64_t merges;
+  std::size_t particles, members, candidates;  // at the end: particles, close-pair members, contact candidates
 };
 // The volume of `def` run to its end on `threads` threads (then back to the suite's 2).
 ThreadedRun run_on(const CaseDef& def, int threads) {
@@ -142,7 +144,10 @@ ThreadedRun run_on(const CaseDef& def, int threads) {
   Simulation sim = make_volume_simulation(def);
   sim.run_until(def.t_end());
   omp_set_num_threads(2);
-  return {state_hash(sim), sim.counters().merges};
+  const auto* avg = dynamic_cast<const AveragedIntegrator*>(&sim.integrator());
+  return {state_hash(sim), sim.counters().merges, sim.particles().size(),
+          avg ? avg->close_pairs().members().size() : 0,
+          sim.contact_candidates() ? sim.contact_candidates()->size() : 0};
 }
 }  // namespace
 
@@ -340,6 +345,12 @@ TEST(Averaged, LargeVolumeIndependentOfThreadCount) {
                                   "integrator.corrections=1", "run.t_end=0.006"};
     sets.insert(sets.end(), extra.begin(), extra.end());
     const CaseDef def = load_case(case_142, sets);
-    EXPECT_EQ(run_on(def, 1).hash, run_on(def, 2).hash) << extra[0];
+    const ThreadedRun one = run_on(def, 1), two = run_on(def, 2);
+    EXPECT_EQ(one.hash, two.hash) << extra[0];
+    // The shared loops were reached: sources and close-pair selection from 1024 particles
+    // (effect.hpp, close_pairs.hpp), members and contact candidates from kParallelThreshold.
+    EXPECT_GE(one.particles, 1024u) << extra[0];
+    EXPECT_GE(one.members, averaged::kParallelThreshold) << extra[0];
+    EXPECT_GE(one.candidates, averaged::kParallelThreshold) << extra[0];
   }
 }
