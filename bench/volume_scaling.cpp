@@ -14,6 +14,7 @@
 
 #include "cases/volume.hpp"
 #include "core/averaged_integrator.hpp"
+#include "core/verlet_list.hpp"
 #include "io/config.hpp"
 
 using namespace sonodem;
@@ -58,6 +59,8 @@ int main(int argc, char** argv) {
                static_cast<double>(sim.neighbour_list().bytes()) / n);
     if (auto* avg = dynamic_cast<AveragedIntegrator*>(&sim.integrator()))
       fmt::print(stderr, "periodic_states={}\n", avg->states().size());
+    if (auto* verlet = dynamic_cast<const VerletCellStrategy*>(&sim.neighbour_strategy()))
+      fmt::print(stderr, "renewed_rows={}\n", verlet->renewals());
   } catch (const std::exception& e) {
     fmt::print(stderr, "volume_scaling: {}\n", e.what());
     return 2;

@@ -151,8 +151,10 @@ void print_timing(const Simulation& sim, double wall_s, std::int64_t steps_run, 
   fmt::print(stderr, "wake pair evaluations: {:.3e} in this run ({:.3e} per second of loop time)\n",
              static_cast<double>(pairs_run), static_cast<double>(pairs_run) / std::max(wall_s, 1e-300));
   const NeighbourList& nl = sim.neighbour_list();
-  fmt::print(stderr, "neighbour-list builds: {}; list now {} partners ({:.1f} per particle)\n",
-             sim.counters().neighbour_builds, nl.entries(),
+  const auto* verlet = dynamic_cast<const VerletCellStrategy*>(&sim.neighbour_strategy());
+  fmt::print(stderr, "neighbour-list builds: {}{}; list now {} partners ({:.1f} per particle)\n",
+             sim.counters().neighbour_builds,
+             verlet ? fmt::format(" (and {} rows renewed in this run instead)", verlet->renewals()) : "", nl.entries(),
              static_cast<double>(nl.entries()) / static_cast<double>(std::max<std::size_t>(1, sim.particles().size())));
 }
 

@@ -92,20 +92,63 @@ void NeighbourList::append_rows(const NeighbourList& other) {
   }
 }
 
-void NeighbourList::remap(const std::vector<std::uint32_t>& new_index) {
+void NeighbourList::remap(const std::vector<std::uint32_t>& new_index, const std::vector<char>& renewed) {
   constexpr auto gone = std::numeric_limits<std::uint32_t>::max();
   std::size_t out = 0;
   std::vector<std::uint32_t> start{0};
+  start.reserve(start_.size());
   for (std::size_t i = 0; i + 1 < start_.size(); ++i) {
     if (new_index[i] == gone) continue;
-    for (std::uint32_t k = start_[i]; k < start_[i + 1]; ++k) {
+    const bool keep_row = renewed.empty() || !renewed[new_index[i]];
+    for (std::uint32_t k = start_[i]; keep_row && k < start_[i + 1]; ++k) {
       const std::uint32_t j = new_index[partner(k)];
-      if (j == gone) continue;
+      if (j == gone || (!renewed.empty() && renewed[j])) continue;
       word_[out++] = (word_[k] & ~index_mask()) | j;  // j only shrinks: it fits
     }
     start.push_back(static_cast<std::uint32_t>(out));
   }
   word_.resize(out);
+  start_ = std::move(start);
+  finish();
+}
+
+void NeighbourList::drop(const std::vector<char>& renewed) {
+  // Front to back: rows only move left.
+  std::uint32_t out = 0;
+  for (std::size_t i = 0; i + 1 < start_.size(); ++i) {
+    const std::uint32_t kb = start_[i], ke = start_[i + 1];
+    start_[i] = out;
+    if (renewed[i]) continue;
+    for (std::uint32_t k = kb; k < ke; ++k)
+      if (!renewed[partner(k)]) word_[out++] = word_[k];
+  }
+  start_.back() = out;
+  finish();
+}
+
+void NeighbourList::append(const std::vector<Addition>& added) {
+  for (const Addition& e : added) fit(e.j, e.a, e.b, e.c);
+  const std::size_t n = particles();
+  std::vector<std::uint32_t> start(n + 1, 0);
+  for (std::size_t i = 0, q = 0; i < n; ++i) {
+    std::uint32_t more = 0;
+    for (; q < added.size() && added[q].row == i; ++q) ++more;
+    start[i + 1] = start[i] + (start_[i + 1] - start_[i]) + more;
+  }
+  word_.resize(std::size_t{start[n]} + kPadding);
+  // Back to front: rows only move right, never onto a row not yet moved. Rows before the first
+  // that grows stay where they are.
+  const std::size_t first = added.empty() ? n : added.front().row;
+  std::size_t q = added.size();
+  for (std::size_t i = n; i-- > first;) {
+    std::size_t q0 = q;
+    while (q0 > 0 && added[q0 - 1].row == i) --q0;
+    const std::uint32_t len = start_[i + 1] - start_[i];
+    if (start[i] != start_[i])
+      std::copy_backward(word_.begin() + start_[i], word_.begin() + start_[i + 1], word_.begin() + start[i] + len);
+    for (std::size_t t = q0; t < q; ++t) word_[start[i] + len + (t - q0)] = encode(added[t].j, added[t].a, added[t].b, added[t].c);
+    q = q0;
+  }
   start_ = std::move(start);
   finish();
 }

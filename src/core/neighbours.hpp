@@ -96,8 +96,24 @@ class NeighbourList {
   // Appends the rows of another list (built for the next particles, same edge) to this one.
   void append_rows(const NeighbourList& other);
   // After merges: drops removed particles (new_index == UINT32_MAX) and renumbers the rest,
-  // keeping the order of the remaining entries.
-  void remap(const std::vector<std::uint32_t>& new_index);
+  // keeping the order of the remaining entries. With `renewed` (by new index) it also empties the
+  // rows of the renewed particles and drops every entry that reads one, as drop() does.
+  void remap(const std::vector<std::uint32_t>& new_index, const std::vector<char>& renewed = {});
+  // Renewed rows (VerletCellStrategy, verlet_repair.cpp), in place (a second copy of the list
+  // would double the memory of the largest array): drop() empties the rows of the particles with
+  // renewed[i] != 0 and drops every entry that reads one; append() appends `added` (sorted by
+  // row; the order within a row is kept) to the rows.
+  struct Addition {
+    std::uint32_t row, j;
+    std::int32_t a, b, c;  // the image of j, in box edges
+  };
+  void drop(const std::vector<char>& renewed);
+  // Widens the image bits, if needed, so that (j, a, b, c) fits: processes that hold different
+  // rows call it for the same entries, so that their lists stay packed alike.
+  void fit(std::uint32_t j, int a, int b, int c) {
+    if (j > index_mask() || !fits(a) || !fits(b) || !fits(c)) widen(j, a, b, c);
+  }
+  void append(const std::vector<Addition>& added);
   // Every particle an evaluation over this list reads, in increasing order: the particles with a
   // non-empty row and their partners (see EffectContext::sources).
   void sources(std::vector<std::uint32_t>& out) const;

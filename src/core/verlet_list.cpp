@@ -204,15 +204,13 @@ std::vector<T> gather_all(const VerletCellStrategy::Gather& gather, const T& min
 }
 }  // namespace
 
-bool VerletCellStrategy::needs_rebuild(const Particles& p) const {
+Vec3 VerletCellStrategy::mean_displacement(const Particles& p, bool every_particle_here) const {
   const std::size_t n = p.size();
-  if (n == 0) return false;
-  // Under MPI (with a gather) each process tests its own particles; the parts combine exactly.
-  const bool split = gather_ && owner_.size() == n;
-  auto mine = [&](std::size_t i) { return !split || owner_[i] == rank_; };
+  // Under MPI (with a gather) each process sums its own particles; the parts combine exactly.
+  const bool split = !every_particle_here && gather_ && owner_.size() == n;
   RebuildParts part;
   for (std::size_t i = 0; i < n; ++i) {
-    if (!mine(i)) continue;
+    if (split && owner_[i] != rank_) continue;
     part.sum[0] += static_cast<std::int64_t>((p.x[i] - ref_x_[i]) * kFixed);
     part.sum[1] += static_cast<std::int64_t>((p.y[i] - ref_y_[i]) * kFixed);
     part.sum[2] += static_cast<std::int64_t>((p.z[i] - ref_z_[i]) * kFixed);
@@ -223,24 +221,33 @@ bool VerletCellStrategy::needs_rebuild(const Particles& p) const {
     for (const RebuildParts& r : gather_all(gather_, part))
       for (int k = 0; k < 3; ++k) total[k] += r.sum[k];
   }
-  const double mx = static_cast<double>(total[0]) / kFixed / static_cast<double>(n);
-  const double my = static_cast<double>(total[1]) / kFixed / static_cast<double>(n);
-  const double mz = static_cast<double>(total[2]) / kFixed / static_cast<double>(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    if (!mine(i)) continue;
-    const double dx = p.x[i] - ref_x_[i] - mx, dy = p.y[i] - ref_y_[i] - my, dz = p.z[i] - ref_z_[i] - mz;
-    // What particle i can take of the skin of any of its pairs: its displacement, its radius
-    // growth (contact distances grow by R_i' - R_i + R_j' - R_j) and, averaged integrator, the
-    // growth of its oscillation bounds (a pair margin min(e_i + e_j, h_i + h_j) grows by at most
-    // max(de_i, dh_i) + max(de_j, dh_j)): a merged particle oscillates with its new size.
-    double take = std::sqrt(dx * dx + dy * dy + dz * dz) + std::max(0.0, p.radius[i] - ref_r_[i]);
-    if (bounds_ && built_margin_m_ > 0.0 && p.radius[i] != ref_r_[i]) {
-      const auto [e0, h0] = bounds_(ref_r_[i], p.density[i]);
-      const auto [e1, h1] = bounds_(p.radius[i], p.density[i]);
-      take += std::max({0.0, e1 - e0, h1 - h0});
-    }
-    add_top(take, part.top1, part.top2);
+  const auto mean = [&](int k) { return static_cast<double>(total[k]) / kFixed / static_cast<double>(n); };
+  return {mean(0), mean(1), mean(2)};
+}
+
+double VerletCellStrategy::take(const Particles& p, std::size_t i, const Vec3& mean) const {
+  const double dx = p.x[i] - ref_x_[i] - mean.x, dy = p.y[i] - ref_y_[i] - mean.y, dz = p.z[i] - ref_z_[i] - mean.z;
+  // Its displacement, its radius growth (contact distances grow by R_i' - R_i + R_j' - R_j) and,
+  // averaged integrator, the growth of its oscillation bounds (a pair margin
+  // min(e_i + e_j, h_i + h_j) grows by at most max(de_i, dh_i) + max(de_j, dh_j)): a merged
+  // particle oscillates with its new size.
+  double t = std::sqrt(dx * dx + dy * dy + dz * dz) + std::max(0.0, p.radius[i] - ref_r_[i]);
+  if (bounds_ && built_margin_m_ > 0.0 && p.radius[i] != ref_r_[i]) {
+    const auto [e0, h0] = bounds_(ref_r_[i], p.density[i]);
+    const auto [e1, h1] = bounds_(p.radius[i], p.density[i]);
+    t += std::max({0.0, e1 - e0, h1 - h0});
   }
+  return t;
+}
+
+bool VerletCellStrategy::needs_rebuild(const Particles& p) const {
+  const std::size_t n = p.size();
+  if (n == 0) return false;
+  const bool split = gather_ && owner_.size() == n;
+  const Vec3 mean = mean_displacement(p, false);
+  RebuildParts part;
+  for (std::size_t i = 0; i < n; ++i)
+    if (!split || owner_[i] == rank_) add_top(take(p, i, mean), part.top1, part.top2);
   double top1 = part.top1, top2 = part.top2;
   if (split) {  // maxima combine exactly
     top1 = top2 = 0.0;
@@ -256,13 +263,20 @@ bool VerletCellStrategy::needs_rebuild(const Particles& p) const {
 }
 
 bool VerletCellStrategy::update(Particles& p, const Box& box, NeighbourList& list) {
-  if (built_ && list.particles() == p.size() && !needs_rebuild(p)) return false;
+  if (built_ && list.particles() == p.size() && (!needs_rebuild(p) || renew_fastest(p, box, list))) return false;
   build(p, box, list);
   return true;
 }
 
-void VerletCellStrategy::after_merge(Particles&, const Box&, NeighbourList& list, const MergeMap& map) {
-  list.remap(map.new_index);
+void VerletCellStrategy::after_merge(Particles& p, const Box& box, NeighbourList& list, const MergeMap& map) {
+  // Each merged particle gets renewed rows (verlet_repair.cpp); the remap drops its old entries.
+  std::vector<char> renewed;
+  if (built_ && ref_x_.size() == map.new_index.size() && list.particles() == map.new_index.size()) {
+    renewed.assign(p.size(), 0);
+    for (std::size_t k = 0; k < map.new_index.size(); ++k)
+      if (map.new_index[k] == UINT32_MAX) renewed[map.survivor[k]] = 1;
+  }
+  list.remap(map.new_index, renewed);
   auto compact = [&](std::vector<double>& v) {
     std::size_t out = 0;
     for (std::size_t i = 0; i < v.size(); ++i)
@@ -286,6 +300,7 @@ void VerletCellStrategy::after_merge(Particles&, const Box&, NeighbourList& list
     return a.i != b.i ? a.i < b.i : a.j < b.j;
   });
   contacts_.erase(std::unique(contacts_.begin(), contacts_.end()), contacts_.end());
+  if (!renewed.empty()) renew(p, box, list, renewed, true);
 }
 
 void VerletCellStrategy::save(std::ostream& out) const {

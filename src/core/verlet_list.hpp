@@ -33,6 +33,8 @@ class VerletCellStrategy final : public NeighbourStrategy {
   void restore_built_margin(double m) override { built_margin_m_ = margin_m_ = m; }
 
   const VerletParams& params() const { return params_; }
+  // Rows renewed instead of rebuilt so far (merged particles and the fastest drifters).
+  std::int64_t renewals() const { return renewals_; }
   // Builds unconditionally (also used by tests against the brute-force list).
   void build(Particles& p, const Box& box, NeighbourList& list);
 
@@ -60,11 +62,28 @@ class VerletCellStrategy final : public NeighbourStrategy {
 
  private:
   bool needs_rebuild(const Particles& p) const;
+  // The mean displacement of the particles since the build [m]: all particles oscillate with the
+  // gas, and only the deviations from it move pairs apart. Under MPI, every_particle_here: from
+  // this process's copy of every particle (after merges, which every process makes alike), else
+  // from each process's own particles, gathered.
+  Vec3 mean_displacement(const Particles& p, bool every_particle_here) const;
+  // What particle i can take of the skin of any of its pairs [m], given that mean.
+  double take(const Particles& p, std::size_t i, const Vec3& mean) const;
+  // Rows renewed instead of a rebuild (verlet_repair.cpp): the rows and contact candidates of the
+  // particles with renewed[i] != 0 are searched anew at their place and size now, and they take
+  // nothing of the skin from here on. `dropped`: their old entries are already out of the list
+  // (after_merge's remap drops them in the same pass).
+  void renew(const Particles& p, const Box& box, NeighbourList& list, const std::vector<char>& renewed, bool dropped);
+  // When the rebuild test fails: renews the fewest particles (at most kMaxRenewed) that let the
+  // others pass it; false when that is not enough (or the margin grew), and the list is rebuilt.
+  bool renew_fastest(const Particles& p, const Box& box, NeighbourList& list);
+  static constexpr std::size_t kMaxRenewed = 24;
 
   VerletParams params_;
   double margin_m_ = 0.0;        // see set_motion_margin [m]
   double built_margin_m_ = 0.0;  // the margin the list was built with [m]
   bool built_ = false;
+  std::int64_t renewals_ = 0;  // rows renewed since construction (not checkpointed: a statistic)
   std::vector<double> ref_x_, ref_y_, ref_z_;  // positions at the last build [m]
   std::vector<double> ref_r_;                  // radii at the last build [m]
   std::vector<ContactPair> contacts_;

@@ -94,6 +94,7 @@ TEST(NeighbourList, VerletRebuildChargesEachParticleItsOwnGrowth) {
     p.radius[0] = 1.8e-6;  // bounds +40 um, radius +0.8 um: takes 40.8 um
     p.x[1] += 2e-5;        // takes 20 um: 60.8 < 95 um (charged to every pair: 102 um)
     EXPECT_FALSE(s.update(p, Box::cube(edge), list));
+    EXPECT_EQ(s.renewals(), 0);  // the test passed: no row renewed
     // Every pair within its current reach is still listed.
     const Box box = Box::cube(edge);
     for (std::size_t i = 0; i < p.size(); ++i) {
@@ -116,6 +117,8 @@ TEST(NeighbourList, VerletRebuildChargesEachParticleItsOwnGrowth) {
     setup(p, s, list);
     p.radius[0] = 2.6e-6;  // takes 81.6 um; with the 20 um of particle 1 more than 95 um
     p.x[1] += 2e-5;
-    EXPECT_TRUE(s.update(p, Box::cube(edge), list));
+    // The test fails; renewing particle 0's rows (verlet_repair.cpp) mends it without a build.
+    EXPECT_FALSE(s.update(p, Box::cube(edge), list));
+    EXPECT_EQ(s.renewals(), 1);
   }
 }
