@@ -137,6 +137,7 @@ struct ThreadedRun {
   std::uint64_t hash;
   std::int64_t merges;
   std::size_t particles, members, candidates;  // at the end: particles, close-pair members, contact candidates
+  std::int64_t renewals;                       // rows renewed instead of rebuilt (verlet_repair.cpp)
 };
 // The volume of `def` run to its end on `threads` threads (then back to the suite's 2).
 ThreadedRun run_on(const CaseDef& def, int threads) {
@@ -147,7 +148,8 @@ ThreadedRun run_on(const CaseDef& def, int threads) {
   const auto* avg = dynamic_cast<const AveragedIntegrator*>(&sim.integrator());
   return {state_hash(sim), sim.counters().merges, sim.particles().size(),
           avg ? avg->close_pairs().members().size() : 0,
-          sim.contact_candidates() ? sim.contact_candidates()->size() : 0};
+          sim.contact_candidates() ? sim.contact_candidates()->size() : 0,
+          dynamic_cast<const VerletCellStrategy&>(sim.neighbour_strategy()).renewals()};
 }
 }  // namespace
 
@@ -157,7 +159,9 @@ TEST(Averaged, VolumeStateIndependentOfThreadCount) {
     def.integrator.predictor = predictor;
     const ThreadedRun one = run_on(def, 1), two = run_on(def, 2);
     EXPECT_GT(one.merges, 0) << predictor;
+    EXPECT_GT(one.renewals, 0) << predictor;  // renewed rows are covered too
     EXPECT_EQ(one.merges, two.merges) << predictor;
+    EXPECT_EQ(one.renewals, two.renewals) << predictor;
     EXPECT_EQ(one.hash, two.hash) << predictor;
   }
 }
