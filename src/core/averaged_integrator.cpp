@@ -86,17 +86,26 @@ void AveragedIntegrator::look_up_states(const Particles& p, double period) {
   table_of_.resize(n);
   dvx_.resize(n); dvy_.resize(n); dvz_.resize(n);
   amplitude_.resize(4 * n);
+  // A state depends on the radius and density alone: a particle whose index still holds the same
+  // pair keeps its state (merges and rebuilds renumber only some; the table lookups cost 2 % of a
+  // step at 10^5 particles).
+  const std::size_t known = std::min(n, looked_up_.size() / 2);
+  looked_up_.resize(2 * n);
   for (std::size_t i = 0; i < n; ++i) {
-    const PeriodicState& s = states_.get(p.radius[i], p.density[i]);
-    state_of_[i] = &s;
-    table_of_[i] = phase_table(s, period);
-    // First harmonic of the displacement, (a cos + b sin) / omega integrated: (b, -a) / omega [m].
-    double* a = &amplitude_[4 * i];
-    const bool harmonic = s.cx.size() >= 3 && s.cz.size() >= 3 && s.omega > 0.0;
-    a[0] = harmonic ? (s.cx[2] + s.lab_shift_b1) / s.omega : 0.0;
-    a[1] = harmonic ? -(s.cx[1] + s.lab_shift_a1) / s.omega : 0.0;
-    a[2] = harmonic ? s.cz[2] / s.omega : 0.0;
-    a[3] = harmonic ? -s.cz[1] / s.omega : 0.0;
+    if (i >= known || looked_up_[2 * i] != p.radius[i] || looked_up_[2 * i + 1] != p.density[i]) {
+      const PeriodicState& s = states_.get(p.radius[i], p.density[i]);
+      state_of_[i] = &s;
+      table_of_[i] = phase_table(s, period);
+      // First harmonic of the displacement, (a cos + b sin) / omega integrated: (b, -a) / omega [m].
+      double* a = &amplitude_[4 * i];
+      const bool harmonic = s.cx.size() >= 3 && s.cz.size() >= 3 && s.omega > 0.0;
+      a[0] = harmonic ? (s.cx[2] + s.lab_shift_b1) / s.omega : 0.0;
+      a[1] = harmonic ? -(s.cx[1] + s.lab_shift_a1) / s.omega : 0.0;
+      a[2] = harmonic ? s.cz[2] / s.omega : 0.0;
+      a[3] = harmonic ? -s.cz[1] / s.omega : 0.0;
+      looked_up_[2 * i] = p.radius[i];
+      looked_up_[2 * i + 1] = p.density[i];
+    }
     const double* start = table_of_[i] + 4 * nq;  // the lone state at the start of a period
     dvx_[i] = p.vx[i] - start[0]; dvy_[i] = p.vy[i]; dvz_[i] = p.vz[i] - start[1];
   }

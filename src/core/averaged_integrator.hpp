@@ -98,6 +98,7 @@ class AveragedIntegrator final : public Integrator {
   int periods_ = 0;
   std::vector<const PeriodicState*> state_of_;
   std::vector<const double*> table_of_;
+  std::vector<double> looked_up_;  // radius [m] and density [kg/m^3] per particle that state_of_ is for
   std::unordered_map<const PeriodicState*, std::vector<double>> tables_;
   std::vector<double> dvx_, dvy_, dvz_;  // deviation at the start of the step [m/s]
   // Per (particle, phase point), 6 values in single precision (6e-8 relative, far below the error
