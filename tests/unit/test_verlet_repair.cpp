@@ -70,25 +70,35 @@ void expect_every_pair_listed(const Particles& p, const Box& box, const Neighbou
 }
 }  // namespace
 
-class VerletRepair : public ::testing::TestWithParam<double> {};
-
-TEST_P(VerletRepair, MergedParticlesCostNoRebuildAndEveryPairStaysListed) {
-  // cutoff / L from well below to well above 1/2 (several images of each particle).
+// 300 particles of 0.5-2.5 um in a 1 mm box, listed with a 50 um skin and the pair margins of
+// particles up to `largest` radius [m], then moved by up to a fifth of the skin.
+class VerletRepair : public ::testing::TestWithParam<double> {
+ protected:
   const double edge = 1e-3, cutoff = GetParam() * edge, skin = 0.05 * edge;
   const Box box = Box::cube(edge);
-  std::mt19937_64 rng(21);
-  std::uniform_real_distribution<double> u(0.0, edge), size(0.5e-6, 2.5e-6);
   Particles p;
-  for (int i = 0; i < 300; ++i) p.push_back({u(rng), u(rng), u(rng)}, {}, size(rng), 2000, i);
-  // The margin of the largest pair the merges can make (radii up to 4 um).
-  const double margin = std::min(2.0 * bounds(4e-6, 0).first, 2.0 * bounds(4e-6, 0).second);
-  VerletCellStrategy strategy({cutoff, skin});
-  strategy.set_motion_margin(margin);
-  strategy.set_oscillation_bounds(bounds);
+  VerletCellStrategy strategy{{cutoff, skin}};
   NeighbourList list;
-  ASSERT_TRUE(strategy.update(p, box, list));
-  displace(p, 0.2 * skin, rng);
-  ASSERT_FALSE(strategy.update(p, box, list));
+  double margin = 0.0;
+  std::mt19937_64 rng;
+
+  void start(std::uint64_t seed, double largest) {
+    rng.seed(seed);
+    std::uniform_real_distribution<double> u(0.0, edge), size(0.5e-6, 2.5e-6);
+    for (int i = 0; i < 300; ++i) p.push_back({u(rng), u(rng), u(rng)}, {}, size(rng), 2000, i);
+    margin = std::min(2.0 * bounds(largest, 0).first, 2.0 * bounds(largest, 0).second);
+    strategy.set_motion_margin(margin);
+    strategy.set_oscillation_bounds(bounds);
+    ASSERT_TRUE(strategy.update(p, box, list));
+    displace(p, 0.2 * skin, rng);
+    ASSERT_FALSE(strategy.update(p, box, list));
+  }
+};
+
+TEST_P(VerletRepair, MergedParticlesCostNoRebuildAndEveryPairStaysListed) {
+  // cutoff / L from well below to well above 1/2 (several images of each particle); the margins
+  // of the largest pair the merges can make (radii up to 4 um).
+  start(21, 4e-6);
 
   // Merge each of eight particles with its nearest neighbour: each moves to the centre of mass of
   // the pair, half their spacing (about 80 um, more than the 50 um skin), and grows.
@@ -113,19 +123,7 @@ TEST_P(VerletRepair, MergedParticlesCostNoRebuildAndEveryPairStaysListed) {
 }
 
 TEST_P(VerletRepair, TheFastestDriftersAreRenewedInsteadOfARebuild) {
-  const double edge = 1e-3, cutoff = GetParam() * edge, skin = 0.05 * edge;
-  const Box box = Box::cube(edge);
-  std::mt19937_64 rng(22);
-  std::uniform_real_distribution<double> u(0.0, edge), size(0.5e-6, 2.5e-6);
-  Particles p;
-  for (int i = 0; i < 300; ++i) p.push_back({u(rng), u(rng), u(rng)}, {}, size(rng), 2000, i);
-  const double margin = std::min(2.0 * bounds(2.5e-6, 0).first, 2.0 * bounds(2.5e-6, 0).second);
-  VerletCellStrategy strategy({cutoff, skin});
-  strategy.set_motion_margin(margin);
-  strategy.set_oscillation_bounds(bounds);
-  NeighbourList list;
-  ASSERT_TRUE(strategy.update(p, box, list));
-  displace(p, 0.2 * skin, rng);
+  start(22, 2.5e-6);
   // Two settle far, more than the skin together: they are renewed, not the whole list.
   p.z[7] -= 0.9 * skin;
   p.z[8] -= 0.5 * skin;
