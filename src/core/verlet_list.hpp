@@ -77,6 +77,8 @@ class VerletCellStrategy final : public NeighbourStrategy {
   // When the rebuild test fails: renews the fewest particles (at most kMaxRenewed) that let the
   // others pass it; false when that is not enough (or the margin grew), and the list is rebuilt.
   bool renew_fastest(const Particles& p, const Box& box, NeighbourList& list);
+  // A renewal searches every particle (O(N)), a build about 700 candidates per particle; at 10^6
+  // particles N / 16384 = 61 instead of 24 saved one build in 30 periods, within the noise.
   static constexpr std::size_t kMaxRenewed = 24;
 
   VerletParams params_;

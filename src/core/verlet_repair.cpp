@@ -14,6 +14,8 @@
 // contact candidates are found the same way. The search is over every particle (O(N) per renewed
 // particle, about a thousandth of a build). Every process of an MPI run holds every position and
 // makes the same merges, so it makes the same decisions, and fills only its own rows.
+#include <omp.h>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -22,6 +24,43 @@
 #include "core/verlet_list.hpp"
 
 namespace sonodem {
+
+namespace {
+struct Near {  // a particle j at image (a, b, c), r2 [m^2] from the renewed one
+  std::uint32_t j;
+  int a, b, c;
+  double r2;
+};
+
+// Every image of every particle j within `search_r` [m] of particle m (not m itself at zero
+// image), in order of j and image: blocks of j on the threads, appended in order.
+void find_near(const Particles& p, std::uint32_t m, double L, int images, double search_r,
+               std::vector<Near>& out) {
+  const std::size_t n = p.size();
+  const int threads = n >= 16384 ? omp_get_max_threads() : 1;
+  std::vector<std::vector<Near>> part(static_cast<std::size_t>(threads));
+  const double xm = p.x[m], ym = p.y[m], zm = p.z[m], r2_max = search_r * search_r;
+#pragma omp parallel for num_threads(threads) schedule(static, 1)
+  for (int t = 0; t < threads; ++t) {
+    const std::size_t j0 = n * static_cast<std::size_t>(t) / threads, j1 = n * static_cast<std::size_t>(t + 1) / threads;
+    const auto base = [L](double v) { return L > 0.0 ? static_cast<int>(std::nearbyint(v / L)) : 0; };
+    for (std::size_t j = j0; j < j1; ++j) {
+      const double dx = xm - p.x[j], dy = ym - p.y[j], dz = zm - p.z[j];
+      const int ba = base(dx), bb = base(dy), bc = base(dz);
+      for (int a = ba - images; a <= ba + images; ++a)
+        for (int b = bb - images; b <= bb + images; ++b)
+          for (int c = bc - images; c <= bc + images; ++c) {
+            if (j == m && a == 0 && b == 0 && c == 0) continue;
+            const double rx = dx - a * L, ry = dy - b * L, rz = dz - c * L;
+            const double r2 = rx * rx + ry * ry + rz * rz;
+            if (r2 <= r2_max) part[t].push_back({static_cast<std::uint32_t>(j), a, b, c, r2});
+          }
+    }
+  }
+  out.clear();
+  for (const auto& v : part) out.insert(out.end(), v.begin(), v.end());
+}
+}  // namespace
 
 bool VerletCellStrategy::renew_fastest(const Particles& p, const Box& box, NeighbourList& list) {
   const std::size_t n = p.size();
@@ -74,40 +113,32 @@ void VerletCellStrategy::renew(const Particles& p, const Box& box, NeighbourList
 
   std::erase_if(contacts_, [&](const ContactPair& c) { return renewed[c.i] || renewed[c.j]; });
   std::vector<NeighbourList::Addition> added;
+  std::vector<Near> near;
   for (const std::uint32_t m : fresh) {
+    find_near(p, m, L, images, search_r, near);
     const auto [em, hm] = margins ? bounds_(p.radius[m], p.density[m]) : std::pair{0.0, 0.0};
-    for (std::uint32_t j = 0; j < n; ++j) {
-      const Vec3 d = p.position(m) - p.position(j);
-      const auto base = [L](double v) { return L > 0.0 ? static_cast<int>(std::nearbyint(v / L)) : 0; };
-      const int ba = base(d.x), bb = base(d.y), bc = base(d.z);
-      for (int a = ba - images; a <= ba + images; ++a)
-        for (int b = bb - images; b <= bb + images; ++b)
-          for (int c = bc - images; c <= bc + images; ++c) {
-            if (j == m && a == 0 && b == 0 && c == 0) continue;
-            const Vec3 r = d - Vec3{a * L, b * L, c * L};
-            const double r2 = dot(r, r);
-            if (r2 > search_r * search_r) continue;
-            // As in build(): the pair's own margin replaces the largest one, never beyond it (a
-            // larger pair margin raises the integrator's margin, and the list is built anew).
-            double less = 0.0;
-            if (margins) {
-              const auto [ej, hj] = bounds_(p.radius[j], p.density[j]);
-              less = std::max(0.0, built_margin_m_ - std::min(em + ej, hm + hj));
-            }
-            const double more = renewed[j] ? 0.0 : taken[j];
-            const double wake = wake_r > 0.0 ? wake_r - less + more : 0.0;
-            if (r2 <= wake * wake) {
-              list.fit(j, a, b, c);  // on every process, whose rows it is in
-              list.fit(m, -a, -b, -c);
-              if (owned(m)) added.push_back({m, j, a, b, c});
-              if (!renewed[j] && owned(j)) added.push_back({j, m, -a, -b, -c});
-            }
-            const double contact = p.radius[m] + p.radius[j] + reach - less + more;
-            if (j != m && r2 <= contact * contact) {
-              const ContactPair pair{std::min(m, j), std::max(m, j)};
-              if (owned(pair.i)) contacts_.push_back(pair);
-            }
-          }
+    for (const Near& f : near) {
+      const std::uint32_t j = f.j;
+      // As in build(): the pair's own margin replaces the largest one, never beyond it (a larger
+      // pair margin raises the integrator's margin, and the list is built anew).
+      double less = 0.0;
+      if (margins) {
+        const auto [ej, hj] = bounds_(p.radius[j], p.density[j]);
+        less = std::max(0.0, built_margin_m_ - std::min(em + ej, hm + hj));
+      }
+      const double more = renewed[j] ? 0.0 : taken[j];
+      const double wake = wake_r > 0.0 ? wake_r - less + more : 0.0;
+      if (f.r2 <= wake * wake) {
+        list.fit(j, f.a, f.b, f.c);  // on every process, whose rows it is in
+        list.fit(m, -f.a, -f.b, -f.c);
+        if (owned(m)) added.push_back({m, j, f.a, f.b, f.c});
+        if (!renewed[j] && owned(j)) added.push_back({j, m, -f.a, -f.b, -f.c});
+      }
+      const double contact = p.radius[m] + p.radius[j] + reach - less + more;
+      if (j != m && f.r2 <= contact * contact) {
+        const ContactPair pair{std::min(m, j), std::max(m, j)};
+        if (owned(pair.i)) contacts_.push_back(pair);
+      }
     }
   }
   std::stable_sort(added.begin(), added.end(),
