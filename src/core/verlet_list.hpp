@@ -7,7 +7,8 @@
 // the pairs within R_i + R_j + skin. Because all particles oscillate together with the gas, the
 // rebuild test uses each particle's displacement since the build minus the mean displacement:
 // the list stays valid while the two largest such deviations, plus one step of motion and the
-// radius growth by merges, stay below the skin.
+// radius growth by merges, stay below the skin. Merged particles, and the few that took most when
+// the test fails, get renewed rows instead of a rebuild (verlet_repair.cpp).
 #include <functional>
 #include <iosfwd>
 
