@@ -3,7 +3,8 @@
 # volume to T_END (default 0.2 s), wall time, pair evaluations and N/N0 of each; the averaged
 # scheme once per value in CORRECTIONS (integrator.corrections, default "3": the default only; "hK":
 # the history predictor with K corrections, docs/averaged.md 2; "hKsT": the same with per-particle
-# effect spans of at most 16 periods and span_tolerance T, docs/averaged.md 3).
+# effect spans of at most 16 periods and span_tolerance T, docs/averaged.md 3; a suffix "qQ", as in
+# "h1s0.3q8", sets Q = integrator.phase_points).
 # Usage: bench/averaged_vs_resolved.sh [SONODEM] [T_END] [CONVENTION] [CORRECTIONS...]
 set -euo pipefail
 prog=${1:-build/sonodem}
@@ -29,14 +30,22 @@ run() {  # label, then the --set arguments
 }
 run exponential --set integrator.scheme=exponential
 for k in "${corrections[@]}"; do
-  if [[ $k =~ ^h([0-9]+)s(.+)$ ]]; then
+  q=()
+  if [[ $k =~ ^(.*)q([0-9]+)$ ]]; then
+    q=(--set integrator.phase_points="${BASH_REMATCH[2]}")
+    k_base=${BASH_REMATCH[1]}
+  else
+    k_base=$k
+  fi
+  if [[ $k_base =~ ^h([0-9]+)s(.+)$ ]]; then
     run "averaged-$k" --set integrator.scheme=averaged --set integrator.predictor=history \
       --set integrator.corrections="${BASH_REMATCH[1]}" --set integrator.span_max_periods=16 \
-      --set integrator.span_tolerance="${BASH_REMATCH[2]}"
-  elif [[ $k == h* ]]; then
-    run "averaged-$k" --set integrator.scheme=averaged --set integrator.predictor=history --set integrator.corrections="${k#h}"
+      --set integrator.span_tolerance="${BASH_REMATCH[2]}" "${q[@]}"
+  elif [[ $k_base == h* ]]; then
+    run "averaged-$k" --set integrator.scheme=averaged --set integrator.predictor=history \
+      --set integrator.corrections="${k_base#h}" "${q[@]}"
   else
-    run "averaged-c$k" --set integrator.scheme=averaged --set integrator.corrections="$k"
+    run "averaged-c$k" --set integrator.scheme=averaged --set integrator.corrections="$k_base" "${q[@]}"
   fi
 done
 rm -rf "$out"
