@@ -64,8 +64,9 @@ void expect_every_pair_listed(const Particles& p, const Box& box, const Neighbou
     for (std::uint32_t j = i + 1; j < p.size(); ++j) {
       const auto [ei, hi] = bounds(p.radius[i], 0.0);
       const auto [ej, hj] = bounds(p.radius[j], 0.0);
-      if (norm(box.minimum_image(p.position(i) - p.position(j))) <= p.radius[i] + p.radius[j] + std::min(ei + ej, hi + hj))
+      if (norm(box.minimum_image(p.position(i) - p.position(j))) <= p.radius[i] + p.radius[j] + std::min(ei + ej, hi + hj)) {
         EXPECT_TRUE(candidates.count({i, j})) << i << ", " << j;
+      }
     }
 }
 }  // namespace
