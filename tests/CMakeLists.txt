@@ -29,6 +29,7 @@ add_executable(sonodem_unit
   unit/test_volume.cpp
   unit/test_neighbours.cpp
   unit/test_verlet_repair.cpp
+  unit/test_fast_expm1.cpp
   unit/test_streaming.cpp
   unit/test_streaming_wake.cpp
   unit/test_averaged.cpp

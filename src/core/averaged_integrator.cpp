@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "core/averaged_phase.hpp"
+#include "core/fast_expm1.hpp"
 #include "core/serialize.hpp"
 #include "core/simulation.hpp"
 #include "core/work_share.hpp"
@@ -41,7 +42,7 @@ Lone lone_at(const double* v, double radius, double slip_u, double drive_u, cons
 // starts at displacement o [m] and deviation dv [m/s] and relaxes at rate b [1/s] toward vi
 // (exactly, as the sub-step itself): e[0..2] += w (o + ...), e[3..5] += w dv(h / 2).
 void add_midpoint(float* e, double w, const double o[3], const double dv[3], const double vi[3], double b, double h) {
-  const double half = -std::expm1(-0.5 * b * h), half_lag = half / b;
+  const double half = -expm1_nonpositive(-0.5 * b * h), half_lag = half / b;
   for (int k = 0; k < 3; ++k) {
     e[k] += w * (o[k] + vi[k] * 0.5 * h + (dv[k] - vi[k]) * half_lag);
     e[3 + k] += w * (vi[k] + (dv[k] - vi[k]) * (1.0 - half));
@@ -289,7 +290,7 @@ void AveragedIntegrator::integrate(Simulation& sim, int periods, bool commit, bo
         const double b = c * inv_mass, ratio = 1.0 - l.c0 / c;  // beta [1/s]; Oseen part of the response
         // dv relaxes at rate beta toward w + (1 - C0/C) g0 + F/C (docs/averaged.md 3).
         const double vix = r[0] + ratio * l.g0x + r[3] / c, viy = r[1] + r[4] / c, viz = r[2] + ratio * l.g0z + r[5] / c;
-        const double one_minus_e = -std::expm1(-b * hs), lag = one_minus_e / b;
+        const double one_minus_e = -expm1_nonpositive(-b * hs), lag = one_minus_e / b;
         const double vi[3] = {vix, viy, viz}, dv[3] = {dvx, dvy, dvz};
         if (member >= 0 && !commit && (m == mid_lo || m == mid_hi) && slot[f] >= 0) {
           const double o[3] = {ox, oy, oz};
