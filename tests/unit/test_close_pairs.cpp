@@ -90,3 +90,34 @@ TEST(ClosePairs, DenseVolumeHasCloseUnequalPairs) {
   EXPECT_TRUE(close.any());
   EXPECT_LT(close.pairs(), sim.neighbour_list().entries() / 4);
 }
+
+TEST(ClosePairs, TheSetDependsOnTheFractionTimesThePhasePoints) {
+  // The docs/averaged.md 5 setting for quasi-steady volumes, Q = 8 with close_pair_sweep = 0.4,
+  // rests on this: a pair is close when 2 pi A / Q > f d, so (Q, f) = (8, 0.4) selects exactly
+  // the pairs of (16, 0.2), and (8, 0.2) more of them.
+  Particles p;
+  std::vector<double> amplitude;
+  std::uint64_t state = 12345;
+  auto uniform = [&] {  // splitmix-like, in [0, 1)
+    state = state * 6364136223846793005ULL + 1442695040888963407ULL;
+    return static_cast<double>(state >> 11) * 0x1.0p-53;
+  };
+  for (std::uint32_t i = 0; i < 300; ++i) {
+    p.push_back({1e-3 * uniform(), 1e-3 * uniform(), 1e-3 * uniform()}, {}, (0.5 + 2.5 * uniform()) * 1e-6, 2000.0, i);
+    for (int c = 0; c < 4; ++c) amplitude.push_back(60e-6 * (uniform() - 0.5));  // [m]
+  }
+  NeighbourList all;
+  all.build_all_pairs(p.size());
+  auto pairs_of = [&](int q, double f) {
+    ClosePairs close;
+    close.select(p, all, amplitude, q, {3, f});
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> out;
+    for (std::uint32_t i = 0; i < p.size(); ++i)
+      for (std::uint32_t k = close.list().begin(i); k < close.list().end(i); ++k) out.emplace_back(i, close.list().partner(k));
+    return out;
+  };
+  const auto q16 = pairs_of(16, 0.2), q8_same = pairs_of(8, 0.4), q8 = pairs_of(8, 0.2);
+  EXPECT_GT(q16.size(), 20u);
+  EXPECT_EQ(q8_same, q16);
+  EXPECT_GT(q8.size(), 2 * q16.size());
+}
