@@ -107,7 +107,7 @@ void AveragedIntegrator::evaluate_close(Simulation& sim, std::size_t q, int peri
     const std::uint32_t i = members[m];
     if (!mine(i)) continue;
     double* b = &close_base_[(m * nq + q) * 6];
-    const double body = p.mass(i) * states_.body_acceleration(p.density[i]);
+    const double body = body_force_[i];
     if (!evaluated(i)) {  // its other pairs' part is the one it keeps (effect_spans.hpp), less the body forces
       float kept[kPerPhase];
       spans_.effects_now(i, q, kept);
@@ -134,7 +134,7 @@ void AveragedIntegrator::evaluate_close(Simulation& sim, std::size_t q, int peri
       const std::uint32_t i = members[m];
       if (!mine(i)) continue;
       const double* b = &close_base_[(m * nq + q) * 6];
-      const double body = p.mass(i) * states_.body_acceleration(p.density[i]);  // in the lone state
+      const double body = body_force_[i];  // in the lone state
       float* r = &fine_[(m * ns + static_cast<std::size_t>(slot)) * kPerPhase];
       r[0] = static_cast<float>(b[0] + close.wx[i]); r[1] = static_cast<float>(b[1] + close.wy[i]);
       r[2] = static_cast<float>(b[2] + close.wz[i]); r[3] = static_cast<float>(b[3] + close.fx[i]);

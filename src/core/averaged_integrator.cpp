@@ -85,6 +85,8 @@ void AveragedIntegrator::look_up_states(const Particles& p, double period) {
   const std::size_t n = p.size(), nq = static_cast<std::size_t>(params_.phase_points);
   state_of_.resize(n);
   table_of_.resize(n);
+  mean_drift_.resize(2 * n);
+  body_force_.resize(n);
   dvx_.resize(n); dvy_.resize(n); dvz_.resize(n);
   amplitude_.resize(4 * n);
   // A state depends on the radius and density alone: a particle whose index still holds the same
@@ -97,6 +99,9 @@ void AveragedIntegrator::look_up_states(const Particles& p, double period) {
       const PeriodicState& s = states_.get(p.radius[i], p.density[i]);
       state_of_[i] = &s;
       table_of_[i] = phase_table(s, period);
+      mean_drift_[2 * i] = s.mean_x();
+      mean_drift_[2 * i + 1] = s.mean_z();
+      body_force_[i] = p.mass(i) * states_.body_acceleration(p.density[i]);
       // First harmonic of the displacement, (a cos + b sin) / omega integrated: (b, -a) / omega [m].
       double* a = &amplitude_[4 * i];
       const bool harmonic = s.cx.size() >= 3 && s.cz.size() >= 3 && s.omega > 0.0;
@@ -149,7 +154,6 @@ void AveragedIntegrator::evaluate_phases(Simulation& sim, int periods, bool on_p
     const double drift_t = tq + 0.5 * (periods - 1) * period;  // time of the middle period's phase point
     const double u = ps.field.velocity(t0 + tq);
     auto place = [&](std::size_t i) {
-      const PeriodicState& s = *state_of_[i];
       const double* tab = table_of_[i] + 4 * q;
       const double vx = tab[0], vz = tab[1], xx = tab[2], xz = tab[3];
       double ox = dvx_[i] * drift_t, oy = dvy_[i] * drift_t, oz = dvz_[i] * drift_t;  // deviation's displacement
@@ -159,9 +163,9 @@ void AveragedIntegrator::evaluate_phases(Simulation& sim, int periods, bool on_p
         ox = e[0]; oy = e[1]; oz = e[2];
         dvx = e[3]; dvy = e[4]; dvz = e[5];
       }
-      phase_.x[i] = p.x[i] + xx + s.mean_x() * drift_t + ox;
+      phase_.x[i] = p.x[i] + xx + mean_drift_[2 * i] * drift_t + ox;
       phase_.y[i] = p.y[i] + oy;
-      phase_.z[i] = p.z[i] + xz + s.mean_z() * drift_t + oz;
+      phase_.z[i] = p.z[i] + xz + mean_drift_[2 * i + 1] * drift_t + oz;
       phase_.vx[i] = vx + dvx; phase_.vy[i] = dvy; phase_.vz[i] = vz + dvz;
       slip_x_[i] = (1.0 - qf) * u - phase_.vx[i];
       slip_y_[i] = -phase_.vy[i];
@@ -184,7 +188,7 @@ void AveragedIntegrator::evaluate_phases(Simulation& sim, int periods, bool on_p
       if (!evaluated(i)) continue;  // it integrates with the effects it keeps
       float* r = &per_phase_[(i * nq + q) * kPerPhase];
       // The body forces are in the lone state already: F is what the pair effects add.
-      const double body = p.mass(i) * states_.body_acceleration(p.density[i]);
+      const double body = body_force_[i];
       r[0] = static_cast<float>(sums.wx[i]); r[1] = static_cast<float>(sums.wy[i]); r[2] = static_cast<float>(sums.wz[i]);
       r[3] = static_cast<float>(sums.fx[i]); r[4] = static_cast<float>(sums.fy[i]);
       r[5] = static_cast<float>(sums.fz[i] - body);

@@ -98,6 +98,10 @@ class AveragedIntegrator final : public Integrator {
   int periods_ = 0;
   std::vector<const PeriodicState*> state_of_;
   std::vector<const double*> table_of_;
+  // Per particle, kept beside its state (they depend on the radius and density alone): the state's
+  // mean drift (x, z) [m/s] and the body forces m a_body [N] (docs/model.md 3), read at every
+  // phase point.
+  std::vector<double> mean_drift_, body_force_;
   std::vector<double> looked_up_;  // radius [m] and density [kg/m^3] per particle that state_of_ is for
   std::unordered_map<const PeriodicState*, std::vector<double>> tables_;
   std::vector<double> dvx_, dvy_, dvz_;  // deviation at the start of the step [m/s]

@@ -59,7 +59,7 @@ void AveragedIntegrator::keep_effects(const Simulation& sim) {
     const std::int64_t m = close_.slot(i);
     if (m < 0) return &per_phase_[i * nq * kPerPhase];
     // A close-pair member keeps its other pairs' part, less the body forces as per_phase_.
-    const double body = p.mass(i) * states_.body_acceleration(p.density[i]);
+    const double body = body_force_[i];
     const double* base = &close_base_[static_cast<std::size_t>(m) * nq * kPerPhase];
     for (std::size_t k = 0; k < nq * kPerPhase; ++k) far[k] = static_cast<float>(base[k] - (k % 6 == 5 ? body : 0.0));
     return far.data();
