@@ -106,3 +106,20 @@ static void BM_Period142dB2664_AveragedHistoryTwoCorrectionsSpans(benchmark::Sta
               30);
 }
 BENCHMARK(BM_Period142dB2664_AveragedHistoryTwoCorrectionsSpans)->Unit(benchmark::kMillisecond)->MinTime(3.0);
+// The speed setting of docs/averaged.md 6 (Q = 16, one correction, spans (16, 0.3)) beside Q = 8
+// with two corrections and the close pairs of Q = 16 (close_pair_sweep = 0.4, section 5).
+static void BM_Period142dB2664_AveragedQ16OneCorrectionSpans(benchmark::State& s) {
+  run_periods(s, "142dB_2664_a432.toml",
+              {"wake.tangential=oseen", "integrator.scheme=averaged", "integrator.predictor=history", "integrator.corrections=1",
+               "integrator.span_max_periods=16", "integrator.span_tolerance=0.3"},
+              30);
+}
+BENCHMARK(BM_Period142dB2664_AveragedQ16OneCorrectionSpans)->Unit(benchmark::kMillisecond)->MinTime(3.0);
+static void BM_Period142dB2664_AveragedQ8TwoCorrectionsSpans(benchmark::State& s) {
+  run_periods(s, "142dB_2664_a432.toml",
+              {"wake.tangential=oseen", "integrator.scheme=averaged", "integrator.predictor=history", "integrator.corrections=2",
+               "integrator.span_max_periods=16", "integrator.span_tolerance=0.3", "integrator.phase_points=8",
+               "integrator.close_pair_sweep=0.4"},
+              30);
+}
+BENCHMARK(BM_Period142dB2664_AveragedQ8TwoCorrectionsSpans)->Unit(benchmark::kMillisecond)->MinTime(3.0);
