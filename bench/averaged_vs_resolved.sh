@@ -4,7 +4,8 @@
 # scheme once per value in CORRECTIONS (integrator.corrections, default "3": the default only; "hK":
 # the history predictor with K corrections, docs/averaged.md 2; "hKsT": the same with per-particle
 # effect spans of at most 16 periods and span_tolerance T, docs/averaged.md 3; a suffix "qQ", as in
-# "h1s0.3q8", sets Q = integrator.phase_points).
+# "h1s0.3q8", sets Q = integrator.phase_points, and "qQfF" also integrator.close_pair_sweep = F,
+# as in "h2s0.3q8f0.4").
 # Usage: bench/averaged_vs_resolved.sh [SONODEM] [T_END] [CONVENTION] [CORRECTIONS...]
 set -euo pipefail
 prog=${1:-build/sonodem}
@@ -31,7 +32,10 @@ run() {  # label, then the --set arguments
 run exponential --set integrator.scheme=exponential
 for k in "${corrections[@]}"; do
   q=()
-  if [[ $k =~ ^(.*)q([0-9]+)$ ]]; then
+  if [[ $k =~ ^(.*)q([0-9]+)f([0-9.]+)$ ]]; then
+    q=(--set integrator.phase_points="${BASH_REMATCH[2]}" --set integrator.close_pair_sweep="${BASH_REMATCH[3]}")
+    k_base=${BASH_REMATCH[1]}
+  elif [[ $k =~ ^(.*)q([0-9]+)$ ]]; then
     q=(--set integrator.phase_points="${BASH_REMATCH[2]}")
     k_base=${BASH_REMATCH[1]}
   else
