@@ -4,8 +4,9 @@
 // the one before: glibc's expm1 took 11 % of a 10^5-particle run at Q = 8 (perf), with 21 ns of
 // dependent latency against 14 ns for this one (docs/averaged.md 6).
 // Method: x = n ln 2 + r with |r| <= ln 2 / 2 (Cody-Waite), expm1(r) from its Taylor series to
-// r^14 (Estrin's scheme), then expm1(x) = 2^n expm1(r) + (2^n - 1), exact in the last step for n <= 0. Relative
-// error within 4e-16 of std::expm1 over the whole range (test FastExpm1.*), exact 0 at 0.
+// r^14 (Estrin's scheme), then expm1(x) = 2^n expm1(r) + (2^n - 1), exact in the last step for
+// n <= 0. Relative error within 4.5e-16 of std::expm1 over the whole range (test FastExpm1.*),
+// exact 0 at 0.
 // Only for x <= 0 (a rate times a time step).
 #include <cmath>
 #include <cstdint>
