@@ -6,6 +6,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
+#include <vector>
 
 #include "cases/volume.hpp"
 #include "io/config.hpp"
@@ -91,35 +93,33 @@ static void BM_Period142dB2664_AveragedHistoryOneCorrection(benchmark::State& s)
               {"wake.tangential=oseen", "integrator.scheme=averaged", "integrator.predictor=history", "integrator.corrections=1"});
 }
 BENCHMARK(BM_Period142dB2664_AveragedHistoryOneCorrection)->Unit(benchmark::kMillisecond)->MinTime(3.0);
-// The setting of the volume studies (history, 2 corrections), without and with per-particle effect
-// spans (docs/averaged.md 3), both after 30 periods (the spans have grown by then).
-static void BM_Period142dB2664_AveragedHistoryTwoCorrections(benchmark::State& s) {
-  run_periods(s, "142dB_2664_a432.toml",
-              {"wake.tangential=oseen", "integrator.scheme=averaged", "integrator.predictor=history", "integrator.corrections=2"},
-              30);
+namespace {
+// The 142 dB volume, oseen convention, averaged with the history predictor and `corrections`
+// passes, plus `more`, timed after 30 periods (the spans have grown by then).
+void run_history(benchmark::State& state, int corrections, std::vector<std::string> more = {}) {
+  std::vector<std::string> sets = {"wake.tangential=oseen", "integrator.scheme=averaged", "integrator.predictor=history",
+                                   "integrator.corrections=" + std::to_string(corrections)};
+  sets.insert(sets.end(), more.begin(), more.end());
+  run_periods(state, "142dB_2664_a432.toml", sets, 30);
 }
+}  // namespace
+
+// The setting of the volume studies (history, 2 corrections), without and with per-particle effect
+// spans (docs/averaged.md 3).
+static void BM_Period142dB2664_AveragedHistoryTwoCorrections(benchmark::State& s) { run_history(s, 2); }
 BENCHMARK(BM_Period142dB2664_AveragedHistoryTwoCorrections)->Unit(benchmark::kMillisecond)->MinTime(3.0);
 static void BM_Period142dB2664_AveragedHistoryTwoCorrectionsSpans(benchmark::State& s) {
-  run_periods(s, "142dB_2664_a432.toml",
-              {"wake.tangential=oseen", "integrator.scheme=averaged", "integrator.predictor=history", "integrator.corrections=2",
-               "integrator.span_max_periods=16", "integrator.span_tolerance=0.1"},
-              30);
+  run_history(s, 2, {"integrator.span_max_periods=16", "integrator.span_tolerance=0.1"});
 }
 BENCHMARK(BM_Period142dB2664_AveragedHistoryTwoCorrectionsSpans)->Unit(benchmark::kMillisecond)->MinTime(3.0);
 // The speed setting of docs/averaged.md 6 (Q = 16, one correction, spans (16, 0.3)) beside Q = 8
 // with two corrections and the close pairs of Q = 16 (close_pair_sweep = 0.4, section 5).
 static void BM_Period142dB2664_AveragedQ16OneCorrectionSpans(benchmark::State& s) {
-  run_periods(s, "142dB_2664_a432.toml",
-              {"wake.tangential=oseen", "integrator.scheme=averaged", "integrator.predictor=history", "integrator.corrections=1",
-               "integrator.span_max_periods=16", "integrator.span_tolerance=0.3"},
-              30);
+  run_history(s, 1, {"integrator.span_max_periods=16", "integrator.span_tolerance=0.3"});
 }
 BENCHMARK(BM_Period142dB2664_AveragedQ16OneCorrectionSpans)->Unit(benchmark::kMillisecond)->MinTime(3.0);
 static void BM_Period142dB2664_AveragedQ8TwoCorrectionsSpans(benchmark::State& s) {
-  run_periods(s, "142dB_2664_a432.toml",
-              {"wake.tangential=oseen", "integrator.scheme=averaged", "integrator.predictor=history", "integrator.corrections=2",
-               "integrator.span_max_periods=16", "integrator.span_tolerance=0.3", "integrator.phase_points=8",
-               "integrator.close_pair_sweep=0.4"},
-              30);
+  run_history(s, 2, {"integrator.span_max_periods=16", "integrator.span_tolerance=0.3", "integrator.phase_points=8",
+                     "integrator.close_pair_sweep=0.4"});
 }
 BENCHMARK(BM_Period142dB2664_AveragedQ8TwoCorrectionsSpans)->Unit(benchmark::kMillisecond)->MinTime(3.0);
