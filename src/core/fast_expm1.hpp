@@ -20,8 +20,9 @@ constexpr double inverse_factorial(int k) { return k <= 1 ? 1.0 : inverse_factor
 }  // namespace detail
 
 inline double expm1_nonpositive(double x) {
-  // Below -42 exp(x) < 6e-19, less than half an ulp of 1: the result rounds to -1.
-  if (x < -42.0) return -1.0;
+  // Below -42 exp(x) < 6e-19, less than half an ulp of 1: the result rounds to -1. A NaN passes
+  // through (the conversion of n below would not be defined for it).
+  if (!(x >= -42.0)) return std::isnan(x) ? x : -1.0;
   constexpr double kLog2e = 1.4426950408889634, kLn2Hi = 0.6931471803691238, kLn2Lo = 1.9082149292705877e-10;
   const double n = std::nearbyint(x * kLog2e);
   const double r = (x - n * kLn2Hi) - n * kLn2Lo;

@@ -26,6 +26,7 @@ TEST(FastExpm1, ExactAtTheEnds) {
   EXPECT_EQ(expm1_nonpositive(-1e-300), -1e-300);  // expm1(x) = x to within rounding
   EXPECT_EQ(expm1_nonpositive(-50.0), -1.0);
   EXPECT_EQ(expm1_nonpositive(-1e6), -1.0);
+  EXPECT_TRUE(std::isnan(expm1_nonpositive(std::nan(""))));
   // Near the reduction's break points (x = -(k + 1/2) ln 2) the two sides agree.
   for (int k = 0; k < 60; ++k) {
     const double x = -(k + 0.5) * std::log(2.0);
