@@ -72,7 +72,6 @@ void AveragedIntegrator::evaluate_close(Simulation& sim, std::size_t q, int peri
 #pragma omp parallel for schedule(static) if (members.size() >= kParallelThreshold)
     for (std::size_t m = 0; m < members.size(); ++m) {
       const std::uint32_t i = members[m];
-      const PeriodicState& s = *state_of_[i];
       const double* tab = fine_table_of_[i] + 4 * slot;
       // The deviation: the last pass's path at the sub-point, else the straight drift there, else
       // (the history's first pass, kept at the Q points only) its value at the phase point.
@@ -86,9 +85,9 @@ void AveragedIntegrator::evaluate_close(Simulation& sim, std::size_t q, int peri
       } else {
         std::copy(&held_[6 * m], &held_[6 * m] + 6, hd);
       }
-      phase_.x[i] = p.x[i] + tab[2] + s.mean_x() * drift_t + hd[0];
+      phase_.x[i] = p.x[i] + tab[2] + mean_drift_[2 * i] * drift_t + hd[0];
       phase_.y[i] = p.y[i] + hd[1];
-      phase_.z[i] = p.z[i] + tab[3] + s.mean_z() * drift_t + hd[2];
+      phase_.z[i] = p.z[i] + tab[3] + mean_drift_[2 * i + 1] * drift_t + hd[2];
       phase_.vx[i] = tab[0] + hd[3]; phase_.vy[i] = hd[4]; phase_.vz[i] = tab[1] + hd[5];
       slip_x_[i] = (1.0 - qf) * u - phase_.vx[i];
       slip_y_[i] = -phase_.vy[i];

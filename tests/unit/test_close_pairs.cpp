@@ -98,7 +98,7 @@ TEST(ClosePairs, TheSetDependsOnTheFractionTimesThePhasePoints) {
   Particles p;
   std::vector<double> amplitude;
   std::uint64_t state = 12345;
-  auto uniform = [&] {  // splitmix-like, in [0, 1)
+  auto uniform = [&] {  // a 64-bit linear congruential generator, in [0, 1)
     state = state * 6364136223846793005ULL + 1442695040888963407ULL;
     return static_cast<double>(state >> 11) * 0x1.0p-53;
   };
