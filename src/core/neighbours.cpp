@@ -68,11 +68,20 @@ void NeighbourList::copy_rows(const NeighbourList& from, const std::vector<char>
   bits_ = from.bits_;
   edge_ = from.edge_;
   shift_of_ = from.shift_of_;
-  start_.assign(1, 0);
-  word_.clear();
-  for (std::size_t i = 0; i + 1 < from.start_.size(); ++i) {
+  // Sized exactly, in a fresh buffer: grown by insertion, the copy's capacity (kept from step to
+  // step) reached 2.3 times the whole list's entries (heaptrack, 5 x 10^4 particles), the largest
+  // single array of a run with effect spans.
+  const std::size_t rows = from.start_.size() - 1;
+  std::size_t kept = 0;
+  for (std::size_t i = 0; i < rows; ++i)
+    if (keep[i]) kept += from.start_[i + 1] - from.start_[i];
+  std::vector<std::uint32_t>().swap(word_);
+  word_.reserve(kept + kPadding);
+  start_.resize(rows + 1);
+  start_[0] = 0;
+  for (std::size_t i = 0; i < rows; ++i) {
     if (keep[i]) word_.insert(word_.end(), from.word_.begin() + from.start_[i], from.word_.begin() + from.start_[i + 1]);
-    start_.push_back(static_cast<std::uint32_t>(word_.size()));
+    start_[i + 1] = static_cast<std::uint32_t>(word_.size());
   }
   finish();
 }

@@ -193,3 +193,18 @@ TEST(NeighbourList, CopyRowsKeepsOnlyTheChosenRows) {
     EXPECT_EQ(some.partner(k), all.partner(m));
   EXPECT_EQ(some.entries(), 6u);
 }
+
+TEST(NeighbourList, CopyRowsHoldsExactlyWhatItKeeps) {
+  // The copy is made at every step with spans; it must not keep the capacity of a larger copy
+  // before it (the largest array of such a run) nor grow by doubling.
+  NeighbourList all;
+  all.build_all_pairs(200);
+  NeighbourList some;
+  some.copy_rows(all, std::vector<char>(200, 1));
+  std::vector<char> few(200, 0);
+  few[7] = few[150] = 1;
+  some.copy_rows(all, few);
+  ASSERT_EQ(some.entries(), 2u * 199u);
+  const std::size_t words = some.entries() + NeighbourList::kPadding, starts = 201;
+  EXPECT_EQ(some.bytes(), (words + starts) * sizeof(std::uint32_t));
+}
