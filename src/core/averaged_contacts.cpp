@@ -147,8 +147,10 @@ std::vector<ContactPair> AveragedIntegrator::contacts(const Simulation& sim, dou
     for (std::size_t i = 0; i < n; ++i) { mx += p.x[i] - st.x[i]; my += p.y[i] - st.y[i]; mz += p.z[i] - st.z[i]; }
     mx /= n; my /= n; mz /= n;
     double worst = 0.0;
-    for (std::size_t i = 0; i < n; ++i)
-      worst = std::max(worst, std::hypot(p.x[i] - st.x[i] - mx, p.y[i] - st.y[i] - my, p.z[i] - st.z[i] - mz));
+    for (std::size_t i = 0; i < n; ++i) {
+      const double dx = p.x[i] - st.x[i] - mx, dy = p.y[i] - st.y[i] - my, dz = p.z[i] - st.z[i] - mz;
+      worst = std::max(worst, std::sqrt(dx * dx + dy * dy + dz * dz));  // (not std::hypot: slow, and no overflow here)
+    }
     const double per_period = worst / periods_;
     if (per_period > 0.0)
       next_periods_ = std::clamp<std::int64_t>(

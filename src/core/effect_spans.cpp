@@ -108,11 +108,13 @@ void EffectSpans::store(const Particles& p, const std::vector<std::uint32_t>& wh
       double v[3], w[3];
       drift_of(e, nq, inv_c, v);
       drift_of(predicted.data(), nq, inv_c, w);
-      const double miss = std::hypot(v[0] - w[0], v[1] - w[1], v[2] - w[2]);  // [m/s]
+      // (sqrt of the sum, not std::hypot, whose care for overflow is slow: drifts are far from it)
+      const double dx = v[0] - w[0], dy = v[1] - w[1], dz = v[2] - w[2];
+      const double miss = std::sqrt(dx * dx + dy * dy + dz * dz);  // [m/s]
       // A linear extrapolation misses by ~M^2, held effects (no slope yet) by ~M.
       const double power = extra[kSloped] > 0.0f ? 0.5 : 1.0;
       const double grow = 2.0 * std::max(age, 1.0);
-      const double allowed = params_.relative_tolerance * std::hypot(v[0], v[1], v[2]) + params_.absolute_tolerance_m_s;
+      const double allowed = params_.relative_tolerance * std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]) + params_.absolute_tolerance_m_s;
       span = miss > 0.0 ? since * std::pow(allowed / miss, power) : grow;
       span = std::clamp(std::floor(std::min(span, grow)), 1.0, static_cast<double>(params_.max_periods));
       for (std::size_t k = 0; k < effects_; ++k) slope[k] = static_cast<float>((e[k] - b[k]) / since);

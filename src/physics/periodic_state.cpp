@@ -51,6 +51,13 @@ void PeriodicState::displacement_at(double cos_x, double sin_x, double& xi_x, do
   xi_z = series_integral(cz, cos_x, sin_x, omega);
 }
 
+namespace {
+// |(x, y)| without std::hypot, whose care for overflow is slow (the contact search calls these
+// bounds for every candidate pair and step: 6 % of a 333-particle volume run); amplitudes of
+// velocities [m/s] and displacements [m] are far from where the squares over- or underflow.
+double magnitude(double x, double y) { return std::sqrt(x * x + y * y); }
+}  // namespace
+
 double relative_swing(const PeriodicState& a, const PeriodicState& b) {
   // xi(t) = X(t) - X(0) with X = sum_h (da_h sin(h x) - db_h cos(h x)) / (h omega): |X(t)| is at
   // most the sum of the harmonic amplitudes, per component.
@@ -63,11 +70,11 @@ double relative_swing(const PeriodicState& a, const PeriodicState& b) {
     for (std::size_t k = 1; k + 1 < terms; k += 2, ++h) {
       double da = (*ca[c])[k] - (*cb[c])[k], db = (*ca[c])[k + 1] - (*cb[c])[k + 1];
       if (c == 0 && h == 1) { da += a.lab_shift_a1 - b.lab_shift_a1; db += a.lab_shift_b1 - b.lab_shift_b1; }
-      bound[c] += std::hypot(da, db) / (h * a.omega);
+      bound[c] += magnitude(da, db) / (h * a.omega);
       start[c] += db / (h * a.omega);
     }
   }
-  return std::hypot(bound[0] + std::abs(start[0]), bound[1] + std::abs(start[1]));
+  return magnitude(bound[0] + std::abs(start[0]), bound[1] + std::abs(start[1]));
 }
 
 double relative_speed_bound(const PeriodicState& a, const PeriodicState& b) {
@@ -82,10 +89,10 @@ double relative_speed_bound(const PeriodicState& a, const PeriodicState& b) {
     for (std::size_t k = 1; k + 1 < terms; k += 2) {
       double da = coef(*ca[c], k) - coef(*cb[c], k), db = coef(*ca[c], k + 1) - coef(*cb[c], k + 1);
       if (c == 0 && k == 1) { da += a.lab_shift_a1 - b.lab_shift_a1; db += a.lab_shift_b1 - b.lab_shift_b1; }
-      bound[c] += std::hypot(da, db);
+      bound[c] += magnitude(da, db);
     }
   }
-  return std::hypot(bound[0], bound[1]);
+  return magnitude(bound[0], bound[1]);
 }
 
 PeriodicStates::PeriodicStates(const PhysicsSet& ps, int harmonics, double class_width)

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "core/aligned.hpp"
+#include "core/fast_expm1.hpp"
 
 #include "physics/effect.hpp"
 
@@ -42,6 +43,21 @@ inline WakeSource make_wake_source(const Vec3& slip_m_s, double radius_m, const 
   return {slip_m_s / speed, speed / (2.0 * nu), a0};
 }
 
+// E = exp(-a) and 1 - E for a >= 0, each to a few ulp, from one exponential: below ln 2 from
+// expm1 (E = 1 + expm1(-a) keeps its accuracy there, E > 1/2), above it 1 - E has no cancellation.
+// (The close pairs and pair cases evaluate this pair by pair: glibc's exp and expm1 together took
+// 10 % of a 333-particle volume run.)
+inline void exp_and_one_minus(double a, double& e, double& one_minus_e) {
+  if (a < 0.6931471805599453) {
+    const double em = expm1_nonpositive(-a);
+    e = 1.0 + em;
+    one_minus_e = -em;
+  } else {
+    e = std::exp(-a);
+    one_minus_e = 1.0 - e;
+  }
+}
+
 // Wake velocity [m/s] at separation r = x_i - x_j [m] (reference scalar form, with expm1).
 inline Vec3 wake_velocity(const Vec3& r, const WakeSource& s, double sigma) {
   const double rr = norm(r);
@@ -50,8 +66,9 @@ inline Vec3 wake_velocity(const Vec3& r, const WakeSource& s, double sigma) {
   const double c = dot(e_r, s.e_u);
   const double kr = s.k * rr;
   const double a = kr * (1.0 - c);
-  const double e = std::exp(-a);
-  const double w_r = s.a0 / (rr * rr) * (-std::expm1(-a) - e * kr * (1.0 + c));
+  double e, one_minus_e;
+  exp_and_one_minus(a, e, one_minus_e);
+  const double w_r = s.a0 / (rr * rr) * (one_minus_e - e * kr * (1.0 + c));
   const double w_t = sigma * s.a0 * s.k * e / rr;
   return (w_r + w_t * c) * e_r - w_t * s.e_u;
 }
