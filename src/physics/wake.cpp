@@ -10,9 +10,11 @@ namespace sonodem {
 
 namespace {
 constexpr std::size_t kParallelThreshold = 256;
-constexpr std::uint32_t kShortRow = 8;  // below one vector of partners the scalar form is faster
+constexpr std::uint32_t kShortRow = 2;  // rows of one partner (the pair cases) keep the reference form
 
-// Rows shorter than one vector (pair cases): the reference form, pair by pair.
+// Rows of one partner (pair cases, most close pairs): the reference form. Longer rows go to the
+// vector kernel even when they fill only part of a vector: at 2-7 partners (the close pairs of
+// the a = 720 volumes) it beats the scalar form pair by pair (333-particle volume: 8 %).
 std::uint64_t wake_row_scalar(const NeighbourList& nl, const Particles& p, std::size_t i, const double* eux,
                               const double* euy, const double* euz, const double* k, const double* a0, double rc2,
                               double sigma, double* w) {
