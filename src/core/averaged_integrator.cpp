@@ -34,7 +34,7 @@ struct Lone {
 Lone lone_at(const double* v, double radius, double slip_u, double drive_u, const Drag& drag) {
   const double vx = v[0], vz = v[1];
   Lone l{slip_u - vx, -vz, drive_u - vx, -vz, 0.0};
-  // Not std::hypot (its care for overflow took 4-6 % of a run, called per particle and sub-step):
+  // Not std::hypot, whose care for overflow is slow, and this runs per particle and sub-step:
   // slips are far from the range where the squares over- or underflow.
   l.c0 = drag.coefficient(radius, std::sqrt(l.s0x * l.s0x + l.s0z * l.s0z));
   return l;

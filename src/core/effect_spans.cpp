@@ -114,7 +114,8 @@ void EffectSpans::store(const Particles& p, const std::vector<std::uint32_t>& wh
       // A linear extrapolation misses by ~M^2, held effects (no slope yet) by ~M.
       const double power = extra[kSloped] > 0.0f ? 0.5 : 1.0;
       const double grow = 2.0 * std::max(age, 1.0);
-      const double allowed = params_.relative_tolerance * std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]) + params_.absolute_tolerance_m_s;
+      const double speed = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);  // |v_eff| [m/s]
+      const double allowed = params_.relative_tolerance * speed + params_.absolute_tolerance_m_s;
       span = miss > 0.0 ? since * std::pow(allowed / miss, power) : grow;
       span = std::clamp(std::floor(std::min(span, grow)), 1.0, static_cast<double>(params_.max_periods));
       for (std::size_t k = 0; k < effects_; ++k) slope[k] = static_cast<float>((e[k] - b[k]) / since);

@@ -12,7 +12,7 @@ namespace {
 constexpr std::size_t kParallelThreshold = 256;
 constexpr std::uint32_t kShortRow = 2;  // rows of one partner (the pair cases) keep the reference form
 
-// Rows of one partner (pair cases, most close pairs): the reference form. Longer rows go to the
+// Rows of one partner (pair cases, close-pair members with one close partner): the reference form. Longer rows go to the
 // vector kernel even when they fill only part of a vector: at 2-7 partners (the close pairs of
 // the a = 720 volumes) it beats the scalar form pair by pair (333-particle volume: 8 %).
 std::uint64_t wake_row_scalar(const NeighbourList& nl, const Particles& p, std::size_t i, const double* eux,

@@ -58,7 +58,8 @@ inline void exp_and_one_minus(double a, double& e, double& one_minus_e) {
   }
 }
 
-// Wake velocity [m/s] at separation r = x_i - x_j [m] (reference scalar form, with expm1).
+// Wake velocity [m/s] at separation r = x_i - x_j [m] (docs/model.md 5, the formulas above;
+// reference scalar form, 1 - E from expm1 where E is near 1).
 inline Vec3 wake_velocity(const Vec3& r, const WakeSource& s, double sigma) {
   const double rr = norm(r);
   if (s.a0 == 0.0 || rr == 0.0) return {};
