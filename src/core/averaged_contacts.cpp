@@ -71,7 +71,10 @@ std::vector<ContactPair> AveragedIntegrator::contacts(const Simulation& sim, dou
     const double drift = norm(move) / periods_;  // per period [m]
     const double gap = norm(d1) - contact - swing;
     if (drift > 0.0) out.allowed = std::min(out.allowed, params_.gap_fraction * std::max(gap, 0.0) / drift);
-    if (gap <= 0.0 && spans_.enabled()) {  // within their swing: both are evaluated at the next step
+    // Within their swing both are evaluated at the next step, unless they are a close pair: its
+    // part of their effects is evaluated at every step anyway, and a change of their close pairs
+    // makes both active (effect_spans.hpp).
+    if (gap <= 0.0 && spans_.enabled() && !close_.holds(i, j)) {
       out.capped.push_back(i);
       out.capped.push_back(j);
     }

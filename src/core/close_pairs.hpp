@@ -40,6 +40,14 @@ class ClosePairs {
   const std::vector<std::uint32_t>& members() const { return members_; }
   std::int64_t slot(std::size_t i) const { return slot_[i]; }
   std::uint64_t pairs() const { return list_.entries(); }
+  // Whether j is a close partner of i (at any image; i's row is read, so i must be a row this
+  // process holds).
+  bool holds(std::size_t i, std::uint32_t j) const {
+    if (slot_.size() <= i || slot_[i] < 0) return false;
+    for (std::uint32_t k = list_.begin(i); k < list_.end(i); ++k)
+      if (list_.partner(k) == j) return true;
+    return false;
+  }
 
  private:
   static constexpr std::size_t kMinParallelRows = 1024;

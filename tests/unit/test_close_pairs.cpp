@@ -2,6 +2,8 @@
 // are close, and that their sub-points resolve a pair that 16 phase points alias.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <cmath>
 
 #include "cases/pair.hpp"
@@ -120,4 +122,16 @@ TEST(ClosePairs, TheSetDependsOnTheFractionTimesThePhasePoints) {
   EXPECT_GT(q16.size(), 20u);
   EXPECT_EQ(q8_same, q16);
   EXPECT_GT(q8.size(), 2 * q16.size());
+
+  // holds(i, j), which exempts a close pair from the spans' contact cap, is the selected set.
+  ClosePairs close;
+  close.select(p, all, amplitude, 16, {3, 0.2});
+  std::size_t held = 0;
+  for (std::uint32_t i = 0; i < p.size(); ++i)
+    for (std::uint32_t j = 0; j < p.size(); ++j) {
+      const bool listed = std::find(q16.begin(), q16.end(), std::pair{i, j}) != q16.end();
+      EXPECT_EQ(close.holds(i, j), listed) << i << " " << j;
+      held += close.holds(i, j);
+    }
+  EXPECT_EQ(held, q16.size());
 }
