@@ -13,8 +13,8 @@
 // linear extrapolation grows as M^2), at most twice M and at most max_periods. A particle is evaluated at the next step when it is new or
 // merged, when its row reads a particle that is (its effects jumped), when its close pairs
 // (close_pairs.hpp) are not those of its last evaluation, or when a contact candidate's surface
-// gap is within its swing (averaged_contacts.cpp). A close-pair member keeps only its other
-// pairs' part: its close pairs are evaluated every step.
+// gap is within its swing and the two are not a close pair (averaged_contacts.cpp). A close-pair
+// member keeps only its other pairs' part: its close pairs are evaluated every step.
 #include <cstdint>
 #include <functional>
 #include <istream>
