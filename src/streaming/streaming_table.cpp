@@ -189,7 +189,7 @@ Eigen::MatrixXd StreamingTable::modes_at(double eps, double m2) const {
     throw std::out_of_range(fmt::format("streaming table: eps = {:.4g}, M2 = {:.4g} is outside the table (eps {}..{}, M2 {}..{}, "
                                         "Re = 2 eps M2 within the computed nodes)",
                                         eps, m2, eps_.front(), eps_.back(), m2_.front(), m2_.back()));
-  double we, wm;
+  double we = 0.0, wm = 0.0;  // set by cell(); initialised for GCC's sanitizer build, which cannot see it
   const int i = cell(eps_, eps, we), j = cell(m2_, m2, wm);
   const std::size_t nm = m2_.size();
   return (1 - we) * (1 - wm) * nodes_[i * nm + j] + (1 - we) * wm * nodes_[i * nm + j + 1] +
