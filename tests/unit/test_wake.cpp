@@ -103,6 +103,30 @@ TEST(Wake, GatherKernelMatchesReferenceForm) {
   }
 }
 
+TEST(Wake, ShortRowsMatchTheReferenceFormOnEitherPath) {
+  // Rows of one partner take the reference form, rows of 2-7 the vector kernel on a partly filled
+  // vector (masked lanes reading the next row's entries): both agree with the pair-by-pair sum.
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> pos(-200e-6, 200e-6), vel(-0.5, 0.5);
+  for (int n = 2; n <= 9; ++n) {
+    Particles p;
+    for (int i = 0; i < n; ++i) p.push_back({pos(rng), pos(rng), pos(rng)}, {vel(rng), vel(rng), vel(rng)}, 2e-6, 2400, i);
+    PhysicsSet ps = bare_physics(1000.0, 0.0, DragLaw::oseen);
+    ps.effects.push_back(std::make_unique<Wake>(WakeParams{TangentialConvention::paper, 0.0}));
+    Simulation sim(p, Box::open(), std::move(ps), IntegratorKind::exponential, 1e-6);
+    sim.evaluate(0.0);
+    for (int i = 0; i < n; ++i) {
+      Vec3 ref;
+      for (int j = 0; j < n; ++j)
+        if (j != i) ref += wake_velocity(p.position(i) - p.position(j), make_wake_source(-1.0 * p.velocity(j), 2e-6, kOseen), -1.0);
+      const Vec3 got{sim.rates().ux[i], sim.rates().uy[i], sim.rates().uz[i]};
+      EXPECT_GT(norm(ref), 0.0);
+      EXPECT_NEAR(norm(got - ref), 0.0, 1e-12 * norm(ref)) << n << " particles, particle " << i;
+    }
+    EXPECT_EQ(sim.counters().pair_evaluations, static_cast<std::uint64_t>(n * (n - 1)));
+  }
+}
+
 TEST(Wake, CutoffDropsDistantSources) {
   Particles p;
   p.push_back({0, 0, 0}, {-0.3, 0, 0}, 2e-6, 2400, 0);
