@@ -43,7 +43,8 @@ inline WakeSource make_wake_source(const Vec3& slip_m_s, double radius_m, const 
   return {slip_m_s / speed, speed / (2.0 * nu), a0};
 }
 
-// E = exp(-a) and 1 - E for a >= 0, each to a few ulp, from one exponential: below ln 2 from
+// E = exp(-a) and 1 - E for a = k r (1 - cos_t) >= 0 (dimensionless; E of docs/model.md 5, above),
+// each to a few ulp, from one exponential: below ln 2 from
 // expm1 (E = 1 + expm1(-a) keeps its accuracy there, E > 1/2), above it 1 - E has no cancellation.
 // (The close pairs and pair cases evaluate this pair by pair: glibc's exp and expm1 together took
 // 10 % of a 333-particle volume run.)
