@@ -44,8 +44,8 @@ inline WakeSource make_wake_source(const Vec3& slip_m_s, double radius_m, const 
 }
 
 // E = exp(-a) and 1 - E for a = k r (1 - cos_t) >= 0 (dimensionless; E of docs/model.md 5, above),
-// each to a few ulp, from one exponential: below ln 2 from
-// expm1 (E = 1 + expm1(-a) keeps its accuracy there, E > 1/2), above it 1 - E has no cancellation.
+// each to a few ulp, from one exponential: below ln 2 from expm1 (E = 1 + expm1(-a) keeps its
+// accuracy there, E > 1/2), above it as 1 - E, which has no cancellation there.
 // (The close pairs and pair cases evaluate this pair by pair: glibc's exp and expm1 together took
 // 10 % of a 333-particle volume run.)
 inline void exp_and_one_minus(double a, double& e, double& one_minus_e) {
