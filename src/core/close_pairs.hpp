@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "core/aligned.hpp"
 #include "core/box.hpp"
 #include "core/neighbours.hpp"
 #include "core/particles.hpp"
@@ -53,6 +54,7 @@ class ClosePairs {
   static constexpr std::size_t kMinParallelRows = 1024;
   NeighbourList list_;
   std::vector<NeighbourList> blocks_;  // per-thread rows of select (scratch)
+  AlignedVector<double> records_;      // the vector test's particle records (scratch)
   std::vector<std::uint32_t> members_;
   std::vector<std::int64_t> slot_;
 };

@@ -1,6 +1,7 @@
 #include "physics/periodic_state.hpp"
 
 #include <algorithm>
+#include <array>
 #include <bit>
 #include <cmath>
 
@@ -19,18 +20,35 @@ double series(const std::vector<double>& c, double x) {
   }
   return sum;
 }
-// Integral over [0, t] of the series less its mean: sum_h (a_h sin(h x) + b_h (1 - cos(h x))) / (h omega),
-// from c1 = cos x and s1 = sin x.
-double series_integral(const std::vector<double>& c, double c1, double s1, double omega) {
-  double ch = 1.0, sh = 0.0, sum = 0.0;
+// 1/h for the harmonics: the sums below multiply by it and divide by omega once, where a division
+// per term took most of the contact search's time (it samples two displacements per candidate
+// pair and sample, and bounds the swing of every candidate at every step).
+constexpr int kInverses = 65;
+constexpr std::array<double, kInverses> kInverse = [] {
+  std::array<double, kInverses> a{};
+  for (int h = 1; h < kInverses; ++h) a[h] = 1.0 / h;
+  return a;
+}();
+double inverse(int h) { return h < kInverses ? kInverse[h] : 1.0 / h; }
+
+// omega times the integral over [0, t] of the two series less their means:
+// sum_h (a_h sin(h x) + b_h (1 - cos(h x))) / h, from c1 = cos x and s1 = sin x (x and z share the
+// recurrence).
+void series_integrals(const std::vector<double>& cx, const std::vector<double>& cz, double c1, double s1,
+                      double& sum_x, double& sum_z) {
+  double ch = 1.0, sh = 0.0;
+  sum_x = 0.0;
+  sum_z = 0.0;
+  const std::size_t terms = std::max(cx.size(), cz.size());
   int h = 1;
-  for (std::size_t k = 1; k + 1 < c.size(); k += 2, ++h) {
+  for (std::size_t k = 1; k + 1 < terms; k += 2, ++h) {
     const double cn = ch * c1 - sh * s1;
     sh = sh * c1 + ch * s1;
     ch = cn;
-    sum += (c[k] * sh + c[k + 1] * (1.0 - ch)) / (h * omega);
+    const double inv_h = inverse(h);
+    if (k + 1 < cx.size()) sum_x += (cx[k] * sh + cx[k + 1] * (1.0 - ch)) * inv_h;
+    if (k + 1 < cz.size()) sum_z += (cz[k] * sh + cz[k + 1] * (1.0 - ch)) * inv_h;
   }
-  return sum;
 }
 }  // namespace
 
@@ -47,8 +65,11 @@ void PeriodicState::displacement(double t, double& xi_x, double& xi_z) const {
 
 void PeriodicState::displacement_at(double cos_x, double sin_x, double& xi_x, double& xi_z) const {
   // The lab x velocity is v_int_x + q_p u_ac: the imposed part only changes the first harmonic.
-  xi_x = series_integral(cx, cos_x, sin_x, omega) + (lab_shift_a1 * sin_x + lab_shift_b1 * (1.0 - cos_x)) / omega;
-  xi_z = series_integral(cz, cos_x, sin_x, omega);
+  double sum_x, sum_z;
+  series_integrals(cx, cz, cos_x, sin_x, sum_x, sum_z);
+  const double inv_omega = 1.0 / omega;
+  xi_x = (sum_x + lab_shift_a1 * sin_x + lab_shift_b1 * (1.0 - cos_x)) * inv_omega;
+  xi_z = sum_z * inv_omega;
 }
 
 namespace {
@@ -70,11 +91,11 @@ double relative_swing(const PeriodicState& a, const PeriodicState& b) {
     for (std::size_t k = 1; k + 1 < terms; k += 2, ++h) {
       double da = (*ca[c])[k] - (*cb[c])[k], db = (*ca[c])[k + 1] - (*cb[c])[k + 1];
       if (c == 0 && h == 1) { da += a.lab_shift_a1 - b.lab_shift_a1; db += a.lab_shift_b1 - b.lab_shift_b1; }
-      bound[c] += magnitude(da, db) / (h * a.omega);
-      start[c] += db / (h * a.omega);
+      bound[c] += magnitude(da, db) * inverse(h);  // all over omega, below
+      start[c] += db * inverse(h);
     }
   }
-  return magnitude(bound[0] + std::abs(start[0]), bound[1] + std::abs(start[1]));
+  return magnitude(bound[0] + std::abs(start[0]), bound[1] + std::abs(start[1])) / a.omega;
 }
 
 double relative_speed_bound(const PeriodicState& a, const PeriodicState& b) {

@@ -285,6 +285,39 @@ TEST(PeriodicState, SizeClassesShareTheStateOfTheirCentre) {
   }
 }
 
+TEST(PeriodicState, DisplacementIsTheIntegralOfTheVelocityLessItsMean) {
+  // displacement_at sums the integrated series with 1/h from a table and one division by omega
+  // (the contact search samples it for every candidate pair): against Simpson's rule over the
+  // velocity series of an Oseen state with 12 harmonics, at several times of the period.
+  const PhysicsSet ps = with_gravity(bare_physics(1400.0, 1.218, DragLaw::oseen));
+  PeriodicStates states(ps);
+  const PeriodicState& s = states.get(2.4e-6, 2236.66);
+  ASSERT_EQ(s.harmonics(), 12);
+  const double period = 1.0 / 1400.0;
+  for (const double f : {0.1, 0.37, 0.5, 0.83, 1.0}) {
+    const double t = f * period;
+    const int m = 4000;  // Simpson intervals (even)
+    double ix = 0.0, iz = 0.0;
+    for (int k = 0; k <= m; ++k) {
+      double vx, vz;
+      s.velocity(t * k / m, vx, vz);
+      const double w = (k == 0 || k == m) ? 1.0 : (k % 2 == 1 ? 4.0 : 2.0);
+      ix += w * (vx - s.mean_x());
+      iz += w * (vz - s.mean_z());
+    }
+    ix *= t / (3.0 * m);
+    iz *= t / (3.0 * m);
+    double xx, xz;
+    s.displacement(t, xx, xz);
+    // The lab x displacement adds the imposed first harmonic: only v_int is integrated here.
+    const double x = s.omega * t;
+    const double imposed = (s.lab_shift_a1 * std::sin(x) + s.lab_shift_b1 * (1.0 - std::cos(x))) / s.omega;
+    const double scale = s.excursion + std::abs(imposed);
+    EXPECT_NEAR(xx - imposed, ix, 1e-12 * scale) << "f = " << f;
+    EXPECT_NEAR(xz, iz, 1e-12 * scale) << "f = " << f;
+  }
+}
+
 TEST(PeriodicState, RelativeSwingBoundsTheRelativeOscillation) {
   // The bound of |xi_a - xi_b| used by the contact search and the step limit (docs/averaged.md 3):
   // above the sampled maximum, far below the sum of the excursions for similar sizes, zero for one size.
