@@ -29,6 +29,7 @@ void ClosePairs::select(const Particles& p, const NeighbourList& list,
   // entry (no branch, no store that may alias the inputs), then the close entries appended in order.
 #ifdef SONODEM_CLOSE_AVX512
   records_.resize(8 * n);  // {x, y, z, R, amplitudes}: one 64-byte record per particle
+#pragma omp parallel for schedule(static) if (n >= kMinParallelRows)
   for (std::size_t i = 0; i < n; ++i) {
     double* r = &records_[8 * i];
     r[0] = p.x[i]; r[1] = p.y[i]; r[2] = p.z[i]; r[3] = p.radius[i];

@@ -54,7 +54,7 @@ class ClosePairs {
   static constexpr std::size_t kMinParallelRows = 1024;
   NeighbourList list_;
   std::vector<NeighbourList> blocks_;  // per-thread rows of select (scratch)
-  AlignedVector<double> records_;      // the vector test's particle records (scratch)
+  AlignedVector<double> records_;      // the vector test's particle records (scratch, 64 bytes each)
   std::vector<std::uint32_t> members_;
   std::vector<std::int64_t> slot_;
 };
