@@ -2,8 +2,9 @@
 // AVX-512 form of the close-pair test of one row (close_pairs.cpp): eight entries at a time, each
 // partner one 64-byte record {x, y, z, R, a_xc, a_xs, a_zc, a_zs}, loaded whole and transposed in
 // registers (wake_avx512.hpp), the indices of the close entries compress-stored in list order.
-// The same arithmetic as the portable loop; the close-pair tests cover both through the build
-// they run in.
+// The same arithmetic as the portable loop in close_pairs.cpp: both gave the checkpoints of the
+// earlier scalar loop byte for byte (333-particle volume, 1 s). The close-pair tests run whichever
+// the build compiles (the kernel wherever -march=native has AVX-512).
 #include "physics/wake_avx512.hpp"
 
 #if defined(SONODEM_WAKE_AVX512) && defined(__AVX512VL__)

@@ -20,9 +20,10 @@ double series(const std::vector<double>& c, double x) {
   }
   return sum;
 }
-// 1/h for the harmonics: the sums below multiply by it and divide by omega once, where a division
-// per term took most of the contact search's time (it samples two displacements per candidate
-// pair and sample, and bounds the swing of every candidate at every step).
+// 1/h for the harmonics: the sums below multiply by it and divide by omega once. With a division per
+// term, displacement_at and relative_swing took 8.5 and 4.2 % of a 333-particle averaged run (perf):
+// the contact search samples two displacements per candidate pair and sample, and bounds the swing
+// of every candidate at every step.
 constexpr int kInverses = 65;
 constexpr std::array<double, kInverses> kInverse = [] {
   std::array<double, kInverses> a{};
