@@ -12,8 +12,10 @@
 
 namespace sonodem::avx512 {
 
-// Entries kb .. ke-1 of row i (its record rec_i): writes the close ones' indices to hits (room
-// for ke - kb + 8) and returns their count. close: a2 > contact r^2 and d^2 < reach a2.
+// Entries kb .. ke-1 of row i (its record rec_i; positions, radii and amplitudes in m): writes the
+// close ones' indices to hits (room for ke - kb + 8) and returns their count. Close: a2 > contact
+// r^2 and d^2 < reach a2, with a2 the squared relative amplitude [m^2], r = R_i + R_j and d the
+// mean separation [m]; contact and reach are the dimensionless factors of ClosePairs::select.
 inline std::uint32_t close_row(const double* __restrict rec, const PackedEntries& e, const double* rec_i,
                                std::int64_t kb, std::int64_t ke, double contact, double reach,
                                std::uint32_t* __restrict hits) {
