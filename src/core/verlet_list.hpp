@@ -75,12 +75,13 @@ class VerletCellStrategy final : public NeighbourStrategy {
   // nothing of the skin from here on. `dropped`: their old entries are already out of the list
   // (after_merge's remap drops them in the same pass).
   void renew(const Particles& p, const Box& box, NeighbourList& list, const std::vector<char>& renewed, bool dropped);
-  // When the rebuild test fails: renews the fewest particles (at most kMaxRenewed) that let the
+  // When the rebuild test fails: renews the fewest particles (at most max_renewed) that let the
   // others pass it; false when that is not enough (or the margin grew), and the list is rebuilt.
   bool renew_fastest(const Particles& p, const Box& box, NeighbourList& list);
-  // A renewal searches every particle (O(N)), a build about 700 candidates per particle; at 10^6
-  // particles N / 16384 = 61 instead of 24 saved one build in 30 periods, within the noise.
-  static constexpr std::size_t kMaxRenewed = 24;
+  // At most N / 8192 renewed rows per test, and at least 24: the particles that take most of the
+  // skin are a fixed fraction of a sample, so a fixed number would rebuild a larger sample more
+  // often. (docs/volume.md, "Renewed rows", for the measurements.)
+  static std::size_t max_renewed(std::size_t n) { return std::max<std::size_t>(24, n / 8192); }
 
   VerletParams params_;
   double margin_m_ = 0.0;        // see set_motion_margin [m]

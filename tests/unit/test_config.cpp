@@ -120,8 +120,12 @@ TEST(Config, EveryKeyIsDocumented) {
   std::ifstream docs(SONODEM_SOURCE_DIR "/docs/configuration.md");
   ASSERT_TRUE(docs.good());
   const std::string text((std::istreambuf_iterator<char>(docs)), std::istreambuf_iterator<char>());
-  for (const auto& spec : case_schema())
-    EXPECT_NE(text.find("`" + std::string(spec.key) + "`"), std::string::npos) << spec.key;
+  for (const auto& spec : case_schema()) {
+    // (appended, not "`" + key: GCC 12 warns falsely, -Wrestrict, on a literal plus a string)
+    std::string quoted(1, '`');
+    quoted.append(spec.key).push_back('`');
+    EXPECT_NE(text.find(quoted), std::string::npos) << spec.key;
+  }
 }
 
 TEST(Config, EveryExampleLoads) {
@@ -145,7 +149,9 @@ TEST(Config, EveryKeyAppearsInACommentedExample) {
   }
   for (const auto& spec : case_schema()) {
     const std::string key(spec.key);
-    const std::string section = "[" + key.substr(0, key.find('.')) + "]", name = key.substr(key.find('.') + 1);
+    std::string section(1, '[');
+    section.append(key, 0, key.find('.')).push_back(']');
+    const std::string name = key.substr(key.find('.') + 1);
     bool found = false;
     for (const auto& t : texts) {
       const auto s = t.find("\n" + section);

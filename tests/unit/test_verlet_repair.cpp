@@ -139,4 +139,4 @@ TEST_P(VerletRepair, TheFastestDriftersAreRenewedInsteadOfARebuild) {
   EXPECT_TRUE(strategy.update(p, box, list));
 }
 
-INSTANTIATE_TEST_SUITE_P(CutoffOverEdge, VerletRepair, ::testing::Values(0.2, 0.45, 0.6, 1.3));
+INSTANTIATE_TEST_SUITE_P(CutoffOverEdge, VerletRepair, ::testing::Values(0.1, 0.2, 0.45, 0.6, 1.3));
