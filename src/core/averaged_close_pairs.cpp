@@ -97,7 +97,7 @@ void AveragedIntegrator::evaluate_close(Simulation& sim, std::size_t q, int peri
   // The close pairs alone at the phase point, on the positions of at_q: each member's sums less
   // their part, to which each sub-point adds its own. (For an odd K the middle sub-point is the
   // phase point itself, whose effects are at_q, kept in per_phase_.)
-  EffectSums close;
+  EffectSums& close = close_sums_;
   const double tq = phase_time(q, nq, period);
   evaluate(t0 + tq, ps.field.velocity(t0 + tq), close);
   close_base_.resize(6 * members.size() * nq);

@@ -150,7 +150,7 @@ void AveragedIntegrator::evaluate_phases(Simulation& sim, int periods, bool on_p
   per_phase_.resize(n * nq * kPerPhase);
   held_.resize(close_.members().size() * 6);
   fine_.resize(close_.members().size() * nq * stored_sub_points() * kPerPhase);
-  EffectSums sums;
+  EffectSums& sums = phase_sums_;
   for (std::size_t q = 0; q < nq; ++q) {
     const double tq = phase_time(q, nq, period);
     const double drift_t = tq + 0.5 * (periods - 1) * period;  // time of the middle period's phase point

@@ -145,6 +145,9 @@ class AveragedIntegrator final : public Integrator {
   // fine_stride() values.
   // Per (member, phase point): its sums at the phase point less its close pairs' (6).
   std::vector<double> close_base_;
+  // The sums of an evaluation at the phase points and of the close pairs alone (scratch, kept:
+  // allocated anew per phase point they cost a page fault per 4 KiB, 4-6 % of a step).
+  EffectSums phase_sums_, close_sums_;
   // What a particle keeps of this step's evaluation (effect_spans.hpp): 6 floats per phase point,
   // as per_phase_ (F less the body forces); for a close-pair member its other pairs' part alone.
   void keep_effects(const Simulation& sim);
