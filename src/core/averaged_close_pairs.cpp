@@ -71,6 +71,7 @@ void AveragedIntegrator::evaluate_close(Simulation& sim, std::size_t q, int peri
     const std::size_t slot = static_cast<std::size_t>(fine_slot(q, k));
 #pragma omp parallel for schedule(static) if (members.size() >= kParallelThreshold)
     for (std::size_t m = 0; m < members.size(); ++m) {
+      if (!member_read_[m]) continue;  // another process's close rows read it
       const std::uint32_t i = members[m];
       const double* tab = fine_table_of_[i] + 4 * slot;
       // The deviation: the last pass's path at the sub-point, else the straight drift there, else

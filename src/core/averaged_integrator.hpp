@@ -173,6 +173,7 @@ class AveragedIntegrator final : public Integrator {
   const int* owner_ = nullptr;           // owner of each particle; null: all are this process's
   int rank_ = 0;
   std::vector<int> member_owner_;        // owner of each close-pair member
+  std::vector<char> member_read_;        // whether this process's close rows read each member
   const std::vector<std::uint32_t>* list_sources_ = nullptr;  // what the own rows read (null: all)
   std::vector<std::uint32_t> close_sources_;                  // what the close pairs read
   std::uint64_t own_evaluations_ = 0;    // pair evaluations of this step on this process

@@ -2,6 +2,8 @@
 // integrator on several ranks"): each process evaluates the effects on the rows of its own
 // particles and integrates them; the paths and end states they give are then shared, so that
 // every process continues from the same state, bit for bit as in one process.
+#include <algorithm>
+
 #include "core/averaged_integrator.hpp"
 #include "core/simulation.hpp"
 #include "core/work_share.hpp"
@@ -18,6 +20,10 @@ void AveragedIntegrator::find_owned(Simulation& sim) {
   for (const std::uint32_t i : close_.members()) member_owner_.push_back(owner_ ? owner_[i] : rank_);
   list_sources_ = sim.own_rows_sources();
   if (close_.any()) close_.list().sources(close_sources_);
+  // Only the members the own close rows read are placed at the sub-points (all in one process).
+  member_read_.clear();
+  for (const std::uint32_t i : close_.members())
+    member_read_.push_back(std::binary_search(close_sources_.begin(), close_sources_.end(), i));
 }
 
 void AveragedIntegrator::share_owned(Simulation& sim, bool commit, bool paths) {
