@@ -59,6 +59,7 @@ add_library(sonodem_core
   src/core/particles.cpp
   src/core/neighbours.cpp
   src/core/verlet_list.cpp
+  src/core/near_search.cpp
   src/core/verlet_repair.cpp
   src/core/contact.cpp
   src/core/integrator.cpp

@@ -28,6 +28,7 @@ add_executable(sonodem_unit
   unit/test_stats.cpp
   unit/test_volume.cpp
   unit/test_neighbours.cpp
+  unit/test_near_search.cpp
   unit/test_verlet_repair.cpp
   unit/test_fast_expm1.cpp
   unit/test_streaming.cpp
