@@ -59,9 +59,6 @@ VolumeRun::VolumeRun(const CaseDef& d, const VolumeRunOptions& opt)
   sim_.add_observer(outputs_.get());
   const VolumeGeometry g = volume_geometry(def_);
   if (comm_->size() > 1) {
-    if (def_.integrator.scheme == "averaged" && def_.integrator.span_max_periods > 1)
-      throw ConfigError(fmt::format("integrator.span_max_periods = {}: per-particle spans run on one process only "
-                                    "(accepted on {} ranks: 1)", def_.integrator.span_max_periods, comm_->size()));
     share_ = std::make_unique<RankShare>(*comm_, Domain(comm_->size(), g.edge_m, opt.bricks), strategy());
     sim_.set_work_share(share_.get());
   }

@@ -46,7 +46,7 @@ std::vector<ContactPair> AveragedIntegrator::contacts(const Simulation& sim, dou
     double allowed = 0.0;                 // periods for the next step
     double first = std::numeric_limits<double>::max();  // time of the first contact [s]
     std::vector<ContactPair> touching;
-    std::vector<std::uint32_t> capped;    // evaluated at the next step (effect spans)
+    std::vector<ContactPair> capped;      // both evaluated at the next step (effect spans)
   };
   Found none;
   none.allowed = static_cast<double>(params_.max_periods);
@@ -74,10 +74,7 @@ std::vector<ContactPair> AveragedIntegrator::contacts(const Simulation& sim, dou
     // Within their swing both are evaluated at the next step, unless they are a close pair: its
     // part of their effects is evaluated at every step anyway, and a change of their close pairs
     // makes both active (effect_spans.hpp).
-    if (gap <= 0.0 && spans_.enabled() && !close_.holds(i, j)) {
-      out.capped.push_back(i);
-      out.capped.push_back(j);
-    }
+    if (gap <= 0.0 && spans_.enabled() && !close_.holds(i, j)) out.capped.push_back({i, j});
     if (!swept_contact(d0, d1, contact + swing)) return;
     // Fine search along the step: mean drift (straight) plus the relative oscillation, sample by
     // sample (g = 1 .. periods x samples).
@@ -132,16 +129,23 @@ std::vector<ContactPair> AveragedIntegrator::contacts(const Simulation& sim, dou
       for (std::uint32_t j = i + 1; j < n; ++j) test(i, j, found[0]);
   }
   double allowed = none.allowed, first = none.first;
-  std::vector<ContactPair> touching;
+  std::vector<ContactPair> touching, capped;
   for (const Found& f : found) {
     allowed = std::min(allowed, f.allowed);
     first = std::min(first, f.first);
     touching.insert(touching.end(), f.touching.begin(), f.touching.end());
-    for (const std::uint32_t i : f.capped) spans_.cap(i, 0.0);
+    capped.insert(capped.end(), f.capped.begin(), f.capped.end());
   }
   if (WorkShare* share = sim.work_share()) {  // each rank searched the candidates of its rows (MPI)
     allowed = share->min(allowed);
     first = share->min(first);
+    // A pair's partner may be another rank's particle: every rank caps both of every pair (a cap
+    // to zero periods is the same in any order and any number of times).
+    if (spans_.enabled()) share->share_pairs(capped);
+  }
+  for (const ContactPair& c : capped) {
+    spans_.cap(c.i, 0.0);
+    spans_.cap(c.j, 0.0);
   }
   next_periods_ = std::clamp<std::int64_t>(static_cast<std::int64_t>(std::floor(allowed)), 1, params_.max_periods);
   if (params_.max_step_drift_m > 0.0 && n > 0) {
@@ -160,7 +164,10 @@ std::vector<ContactPair> AveragedIntegrator::contacts(const Simulation& sim, dou
           std::min<std::int64_t>(next_periods_, static_cast<std::int64_t>(params_.max_step_drift_m / per_period)), 1,
           params_.max_periods);
   }
-  if (spans_.enabled()) spans_.keep(p);
+  if (spans_.enabled()) {
+    share_spans(sim);  // under MPI: the owners' spans, on every rank
+    spans_.keep(p);
+  }
   std::sort(touching.begin(), touching.end(),
             [](const ContactPair& a, const ContactPair& b) { return a.i != b.i ? a.i < b.i : a.j < b.j; });
   touching.erase(std::unique(touching.begin(), touching.end()), touching.end());

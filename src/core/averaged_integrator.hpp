@@ -121,6 +121,7 @@ class AveragedIntegrator final : public Integrator {
   std::vector<std::uint32_t> integrated_;   // own particles that do not coast (effect_spans.hpp)
   std::vector<double> chord_;               // per particle: its deviation's displacement over the last period [m]
   void coast_and_record(Simulation& sim, int periods);
+  void share_spans(const Simulation& sim);  // averaged_share.cpp
   // At the step start: which particles are evaluated, predicted again, integrated (averaged_spans.cpp).
   void begin_spans(Simulation& sim, int periods);
   bool evaluated(std::size_t i) const { return !spans_.enabled() || spans_.active(i); }

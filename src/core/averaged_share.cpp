@@ -45,4 +45,16 @@ void AveragedIntegrator::share_owned(Simulation& sim, bool commit, bool paths) {
   }
 }
 
+// Effect spans under MPI (effect_spans.hpp): each particle's span block (its kept effects, its
+// span, its motion) is written by its owner (store, record_motion) and by every rank alike (the
+// count-down and the caps, which every rank applies for every pair). The owners' blocks are
+// copied onto every rank before they are kept, so that a particle whose owner changes at a
+// list build finds its block on the new owner, as one process has it.
+void AveragedIntegrator::share_spans(const Simulation& sim) {
+  WorkShare* share = sim.work_share();
+  if (!share || !owner_) return;
+  const SharedColumn blocks{spans_.blocks(), spans_.block_floats() * sizeof(float)};
+  share->share_blocks(std::span(&blocks, 1), share->owners());
+}
+
 }  // namespace sonodem

@@ -1,8 +1,6 @@
 // The period-averaged integrator's per-particle effect spans (docs/averaged.md 3,
 // effect_spans.hpp): which particles a step evaluates, integrates or lets coast, and what each
 // keeps for the steps to come.
-#include <stdexcept>
-
 #include "core/averaged_integrator.hpp"
 #include "core/averaged_phase.hpp"
 #include "core/simulation.hpp"
@@ -12,9 +10,6 @@ namespace sonodem {
 using averaged::kPerPhase;
 
 void AveragedIntegrator::begin_spans(Simulation& sim, int periods) {
-  if (sim.work_share())
-    throw std::runtime_error(
-        "integrator.span_max_periods > 1 runs on one process only (docs/averaged.md 3): set it to 1 under MPI");
   spans_.begin_step(sim.particles(), sim.neighbour_list(), close_, periods);
   repredicted_.clear();
   integrated_.clear();

@@ -85,6 +85,11 @@ class EffectSpans {
   void record_motion(std::size_t i, const double chord[3], const float* path, double path_max, double period_s);
   void forget_motion(std::size_t i);  // after a step of several periods
 
+  // The blocks of this step, block_floats() floats per particle in p's order (shared among
+  // processes before keep(): AveragedIntegrator::share_spans).
+  float* blocks() { return block_.data(); }
+  std::size_t block_floats() const { return width_; }
+
   void save(std::ostream& out) const { kept_.save(out); }
   void load(std::istream& in) { kept_.load(in); }
 

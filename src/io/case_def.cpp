@@ -85,7 +85,7 @@ const std::vector<KeySpec>& case_schema() {
       {"integrator.span_max_periods", FIELD(integrator.span_max_periods), "-",
        "Averaged scheme: per-particle spans. A particle whose effects change slowly is evaluated only every "
        "span periods, with its effects extrapolated from its last two evaluations in between; this is the "
-       "longest span (1: every particle at every step; one process only; docs/averaged.md 3).",
+       "longest span (1: every particle at every step; docs/averaged.md 3).",
        closed(1, 1e6)},
       {"integrator.span_tolerance", FIELD(integrator.span_tolerance), "-",
        "Averaged scheme: the spans keep the miss of the extrapolated effects at the end of a span, measured "

@@ -113,10 +113,22 @@ stop_and_resume "$work/hist1" "$work/hist_stop" "history predictor" "${hist[@]}"
 echo "history predictor on 1 and 2 ranks${serial:+ and the single-machine build}: identical; stopped on 2, resumed on 3: identical"
 passed=$((passed + 1))
 
-# Per-particle effect spans (docs/averaged.md 3) run on one process only: refused on 2 ranks, by name.
-set +e; out=$("${mpi[@]}" -np 2 "$prog" run "$case" -o "$work/spans" -q "${avg[@]}" --set integrator.span_max_periods=16 2>&1); rc=$?; set -e
-{ [ "$rc" -ne 0 ] && grep -q "integrator.span_max_periods = 16" <<< "$out"; } || { echo "FAIL: effect spans on 2 ranks (exit $rc): $out"; exit 1; }
-echo "effect spans on 2 ranks: refused (exit $rc), naming the key"
+# Per-particle effect spans (docs/averaged.md 3): 145 dB, 42 periods, where the spans cut the pair
+# evaluations by 2.7 times and particles change owner at the list builds: 1, 2 and 3 ranks and the
+# single-machine build give the same files; stopped on 2 ranks, resumed on 3.
+spans=(--set run.t_end=0.03 --set output.interval=0.005 --set output.vtk_interval=0.0075 --set volume.count=300
+       --set run.checkpoint_every=1000 --set integrator.scheme=averaged --set integrator.predictor=history
+       --set integrator.corrections=2 --set integrator.span_max_periods=16 --set integrator.span_tolerance=0.3)
+for np in 1 2 3; do
+  "${mpi[@]}" -np $np "$prog" run "$case" -o "$work/spans$np" -q "${spans[@]}" > /dev/null 2>&1
+done
+for np in 2 3; do same "$work/spans1" "$work/spans$np" "effect spans, $np ranks against 1"; done
+if [ -n "$serial" ]; then
+  OMP_NUM_THREADS=2 "$serial" run "$case" -o "$work/spans_serial" -q "${spans[@]}" > /dev/null
+  same "$work/spans1" "$work/spans_serial" "effect spans, single-machine build against MPI"
+fi
+stop_and_resume "$work/spans1" "$work/spans_stop" "effect spans" "${spans[@]}"
+echo "effect spans on 1, 2, 3 ranks${serial:+ and the single-machine build}: identical; stopped on 2, resumed on 3: identical"
 passed=$((passed + 1))
 
 # A real SIGTERM to one rank process of 4 (not to mpirun): all stop with a checkpoint.
