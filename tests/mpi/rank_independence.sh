@@ -82,54 +82,41 @@ same "$work/np1" "$work/blocked" "resumed after an unwritable checkpoint"
 echo "unwritable checkpoint on 3 ranks: all stopped (exit 1), previous checkpoint kept, resumed to identical files"
 passed=$((passed + 1))
 
-# The period-averaged integrator (whole periods per step, effects at Q phase points): 1, 2 and 3
-# ranks and the single-machine build give the same files; stopped on 2 ranks, resumed on 3.
+# Runs SETS on 1 rank and on each rank count of RANKS and compares each with 1 rank and with the
+# single-machine build (when given); then stops a 2-rank run at step 10 and resumes it on 3.
+agree_across_ranks() {  # NAME LABEL "RANKS" SETS...
+  local name=$1 label=$2 ranks=$3 np
+  shift 3
+  for np in 1 $ranks; do
+    "${mpi[@]}" -np $np "$prog" run "$case" -o "$work/$name$np" -q "$@" > "$work/$name$np.log" 2>&1
+  done
+  for np in $ranks; do same "$work/${name}1" "$work/$name$np" "$label, $np ranks against 1"; done
+  if [ -n "$serial" ]; then
+    OMP_NUM_THREADS=2 "$serial" run "$case" -o "$work/${name}_serial" -q "$@" > /dev/null
+    same "$work/${name}1" "$work/${name}_serial" "$label, single-machine build against MPI"
+  fi
+  stop_and_resume "$work/${name}1" "$work/${name}_stop" "$label" "$@"
+  echo "$label on 1, ${ranks// /, } ranks${serial:+ and the single-machine build}: identical; stopped on 2, resumed on 3: identical"
+  passed=$((passed + 1))
+}
+
+# The period-averaged integrator (whole periods per step, effects at Q phase points).
 avg=("${sets[@]}" --set integrator.scheme=averaged --set run.t_end=0.015 --set output.interval=0.0025 --set output.vtk_interval=0.00375)
-for np in 1 2 3; do
-  "${mpi[@]}" -np $np "$prog" run "$case" -o "$work/avg$np" -q "${avg[@]}" > "$work/avg$np.log" 2>&1
-done
+agree_across_ranks avg "averaged scheme" "2 3" "${avg[@]}"
 merges=$(tail -1 "$work/avg1/timeseries.csv" | cut -d, -f7)
 [ "$merges" -gt 0 ] || { echo "FAIL: no merges in the averaged test run"; exit 1; }
-for np in 2 3; do same "$work/avg1" "$work/avg$np" "averaged scheme, $np ranks against 1"; done
-if [ -n "$serial" ]; then
-  OMP_NUM_THREADS=2 "$serial" run "$case" -o "$work/avg_serial" -q "${avg[@]}" > /dev/null
-  same "$work/avg1" "$work/avg_serial" "averaged scheme, single-machine build against MPI"
-fi
-stop_and_resume "$work/avg1" "$work/avg_stop" "averaged scheme" "${avg[@]}"
-echo "averaged scheme on 1, 2, 3 ranks${serial:+ and the single-machine build}: identical ($merges merges); stopped on 2, resumed on 3: identical"
-passed=$((passed + 1))
+echo "(averaged scheme: $merges merges)"
 
-# The history predictor (its kept paths travel in the checkpoint): 2 ranks against the
-# single-machine build, and stopped on 2 ranks, resumed on 3.
+# The history predictor (its kept paths travel in the checkpoint).
 hist=("${avg[@]}" --set integrator.predictor=history --set integrator.corrections=1)
-"${mpi[@]}" -np 1 "$prog" run "$case" -o "$work/hist1" -q "${hist[@]}" > /dev/null 2>&1
-"${mpi[@]}" -np 2 "$prog" run "$case" -o "$work/hist2" -q "${hist[@]}" > /dev/null 2>&1
-same "$work/hist1" "$work/hist2" "history predictor, 2 ranks against 1"
-if [ -n "$serial" ]; then
-  OMP_NUM_THREADS=2 "$serial" run "$case" -o "$work/hist_serial" -q "${hist[@]}" > /dev/null
-  same "$work/hist1" "$work/hist_serial" "history predictor, single-machine build against MPI"
-fi
-stop_and_resume "$work/hist1" "$work/hist_stop" "history predictor" "${hist[@]}"
-echo "history predictor on 1 and 2 ranks${serial:+ and the single-machine build}: identical; stopped on 2, resumed on 3: identical"
-passed=$((passed + 1))
+agree_across_ranks hist "history predictor" "2" "${hist[@]}"
 
 # Per-particle effect spans (docs/averaged.md 3): 145 dB, 42 periods, where the spans cut the pair
-# evaluations by 2.7 times and particles change owner at the list builds: 1, 2 and 3 ranks and the
-# single-machine build give the same files; stopped on 2 ranks, resumed on 3.
+# evaluations by 2.7 times and particles change owner at the list builds.
 spans=(--set run.t_end=0.03 --set output.interval=0.005 --set output.vtk_interval=0.0075 --set volume.count=300
        --set run.checkpoint_every=1000 --set integrator.scheme=averaged --set integrator.predictor=history
        --set integrator.corrections=2 --set integrator.span_max_periods=16 --set integrator.span_tolerance=0.3)
-for np in 1 2 3; do
-  "${mpi[@]}" -np $np "$prog" run "$case" -o "$work/spans$np" -q "${spans[@]}" > /dev/null 2>&1
-done
-for np in 2 3; do same "$work/spans1" "$work/spans$np" "effect spans, $np ranks against 1"; done
-if [ -n "$serial" ]; then
-  OMP_NUM_THREADS=2 "$serial" run "$case" -o "$work/spans_serial" -q "${spans[@]}" > /dev/null
-  same "$work/spans1" "$work/spans_serial" "effect spans, single-machine build against MPI"
-fi
-stop_and_resume "$work/spans1" "$work/spans_stop" "effect spans" "${spans[@]}"
-echo "effect spans on 1, 2, 3 ranks${serial:+ and the single-machine build}: identical; stopped on 2, resumed on 3: identical"
-passed=$((passed + 1))
+agree_across_ranks spans "effect spans" "2 3" "${spans[@]}"
 
 # A real SIGTERM to one rank process of 4 (not to mpirun): all stop with a checkpoint.
 "${mpi[@]}" -np 4 "$prog" run "$case" -o "$work/term" -q "${sets[@]}" --set run.t_end=0.2 > "$work/term.log" 2>&1 &
