@@ -8,6 +8,8 @@
 #include <ctime>
 #include <fstream>
 
+#include <sys/resource.h>
+
 #include "cases/volume.hpp"
 #include "core/verlet_list.hpp"
 #include "io/checkpoint.hpp"
@@ -205,11 +207,18 @@ int drive(VolumeRun& run, const VolumeRunOptions& opt) {
   const std::uint64_t cpu_sum_ms = comm.sum(static_cast<std::uint64_t>(cpu_ms));
   run.checkpoint();
   run.write_info("complete");
+  // The peak resident set of the process so far, checkpoints included (ru_maxrss is in KiB on
+  // Linux), the largest over the ranks.
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  const int peak_mib = comm.max(static_cast<int>(usage.ru_maxrss / 1024));
   const std::int64_t steps_run = sim.counters().steps - first_step;
   if (!quiet) {
     print_timing(sim, wall, steps_run, sim.counters().pair_evaluations - first_pairs, sim.particles().size());
     fmt::print(stderr, "loop CPU time: {:.2f} s on the busiest rank, {:.2f} s over all {} rank(s)\n", cpu_max_ms * 1e-3,
                static_cast<double>(cpu_sum_ms) * 1e-3, comm.size());
+    fmt::print(stderr, "peak resident memory: {} MiB{}, {:.2f} KiB per particle of the {} at the start\n", peak_mib,
+               comm.size() > 1 ? " on the largest rank" : "", 1024.0 * peak_mib / static_cast<double>(std::max<std::size_t>(1, n0)), n0);
     if (comm.size() > 1)
       fmt::print(stderr, "MPI: {} ranks ({}); {:.4g} bytes sent per step by all ranks together\n", comm.size(),
                  run.share()->domain().describe(),
