@@ -300,7 +300,7 @@ void VerletCellStrategy::after_merge(Particles& p, const Box& box, NeighbourList
     return a.i != b.i ? a.i < b.i : a.j < b.j;
   });
   contacts_.erase(std::unique(contacts_.begin(), contacts_.end()), contacts_.end());
-  if (!renewed.empty()) renew(p, box, list, renewed, true);
+  if (!renewed.empty()) renew(p, box, list, renewed, true, takes(p));
 }
 
 void VerletCellStrategy::save(std::ostream& out) const {

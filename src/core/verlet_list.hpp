@@ -74,7 +74,15 @@ class VerletCellStrategy final : public NeighbourStrategy {
   // particles with renewed[i] != 0 are searched anew at their place and size now, and they take
   // nothing of the skin from here on. `dropped`: their old entries are already out of the list
   // (after_merge's remap drops them in the same pass).
-  void renew(const Particles& p, const Box& box, NeighbourList& list, const std::vector<char>& renewed, bool dropped);
+  // The mean displacement [m] and each particle's take of the skin [m] (take()), computed once for
+  // the choice of the particles to renew and their renewal.
+  struct Takes {
+    Vec3 mean;
+    std::vector<double> taken;
+  };
+  Takes takes(const Particles& p) const;
+  void renew(const Particles& p, const Box& box, NeighbourList& list, const std::vector<char>& renewed, bool dropped,
+             Takes t);
   // When the rebuild test fails: renews the fewest particles (at most max_renewed) that let the
   // others pass it; false when that is not enough (or the margin grew), and the list is rebuilt.
   bool renew_fastest(const Particles& p, const Box& box, NeighbourList& list);

@@ -19,6 +19,7 @@
 #include <cmath>
 #include <limits>
 #include <numeric>
+#include <utility>
 
 #include "core/near_search.hpp"
 #include "core/verlet_list.hpp"
@@ -28,9 +29,8 @@ namespace sonodem {
 bool VerletCellStrategy::renew_fastest(const Particles& p, const Box& box, NeighbourList& list) {
   const std::size_t n = p.size();
   if (n < 3 || margin_m_ > built_margin_m_) return false;
-  const Vec3 mean = mean_displacement(p, true);
-  std::vector<double> taken(n);
-  for (std::size_t j = 0; j < n; ++j) taken[j] = take(p, j, mean);
+  Takes t = takes(p);
+  const std::vector<double>& taken = t.taken;
   // The few that took most (ties by index: the same choice on every process and thread count).
   const std::size_t most = std::min(n, max_renewed(n) + 2);
   std::vector<std::uint32_t> order(n);
@@ -42,25 +42,31 @@ bool VerletCellStrategy::renew_fastest(const Particles& p, const Box& box, Neigh
     if (taken[order[k]] + taken[order[k + 1]] > 0.95 * params_.skin_m) continue;
     std::vector<char> renewed(n, 0);
     for (std::size_t t = 0; t < k; ++t) renewed[order[t]] = 1;
-    renew(p, box, list, renewed, false);
+    renew(p, box, list, renewed, false, std::move(t));
     return true;
   }
   return false;
 }
 
+VerletCellStrategy::Takes VerletCellStrategy::takes(const Particles& p) const {
+  Takes t{mean_displacement(p, true), std::vector<double>(p.size())};
+  for (std::size_t j = 0; j < p.size(); ++j) t.taken[j] = take(p, j, t.mean);
+  return t;
+}
+
 void VerletCellStrategy::renew(const Particles& p, const Box& box, NeighbourList& list, const std::vector<char>& renewed,
-                               bool dropped) {
+                               bool dropped, Takes t) {
   const std::size_t n = p.size();
   std::vector<std::uint32_t> fresh;
   for (std::uint32_t m = 0; m < n; ++m)
     if (renewed[m]) fresh.push_back(m);
-  const Vec3 mean = mean_displacement(p, true);
+  const Vec3 mean = t.mean;
+  std::vector<double>& taken = t.taken;
   for (const std::uint32_t m : fresh) {  // m starts afresh: nothing of the skin taken
     ref_x_[m] = p.x[m] - mean.x; ref_y_[m] = p.y[m] - mean.y; ref_z_[m] = p.z[m] - mean.z;
     ref_r_[m] = p.radius[m];
+    taken[m] = take(p, m, mean);
   }
-  std::vector<double> taken(n);
-  for (std::size_t j = 0; j < n; ++j) taken[j] = take(p, j, mean);
   const double max_taken = *std::max_element(taken.begin(), taken.end());
   const double r_max = *std::max_element(p.radius.begin(), p.radius.end());
 
