@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <climits>
 #include <csignal>
 #include <ctime>
 #include <fstream>
@@ -211,14 +212,15 @@ int drive(VolumeRun& run, const VolumeRunOptions& opt) {
   // Linux), the largest over the ranks.
   rusage usage{};
   getrusage(RUSAGE_SELF, &usage);
-  const int peak_mib = comm.max(static_cast<int>(usage.ru_maxrss / 1024));
+  const int peak_kib = comm.max(static_cast<int>(std::min<long>(usage.ru_maxrss, INT_MAX)));
   const std::int64_t steps_run = sim.counters().steps - first_step;
   if (!quiet) {
     print_timing(sim, wall, steps_run, sim.counters().pair_evaluations - first_pairs, sim.particles().size());
     fmt::print(stderr, "loop CPU time: {:.2f} s on the busiest rank, {:.2f} s over all {} rank(s)\n", cpu_max_ms * 1e-3,
                static_cast<double>(cpu_sum_ms) * 1e-3, comm.size());
-    fmt::print(stderr, "peak resident memory: {} MiB{}, {:.2f} KiB per particle of the {} at the start\n", peak_mib,
-               comm.size() > 1 ? " on the largest rank" : "", 1024.0 * peak_mib / static_cast<double>(std::max<std::size_t>(1, n0)), n0);
+    fmt::print(stderr, "peak resident memory: {:.0f} MiB{}, {:.2f} KiB per particle of the {} at the start\n",
+               peak_kib / 1024.0, comm.size() > 1 ? " on the largest rank" : "",
+               peak_kib / static_cast<double>(std::max<std::size_t>(1, n0)), n0);
     if (comm.size() > 1)
       fmt::print(stderr, "MPI: {} ranks ({}); {:.4g} bytes sent per step by all ranks together\n", comm.size(),
                  run.share()->domain().describe(),

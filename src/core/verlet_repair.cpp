@@ -29,8 +29,8 @@ namespace sonodem {
 bool VerletCellStrategy::renew_fastest(const Particles& p, const Box& box, NeighbourList& list) {
   const std::size_t n = p.size();
   if (n < 3 || margin_m_ > built_margin_m_) return false;
-  Takes t = takes(p);
-  const std::vector<double>& taken = t.taken;
+  Takes now = takes(p);
+  const std::vector<double>& taken = now.taken;
   // The few that took most (ties by index: the same choice on every process and thread count).
   const std::size_t most = std::min(n, max_renewed(n) + 2);
   std::vector<std::uint32_t> order(n);
@@ -41,8 +41,8 @@ bool VerletCellStrategy::renew_fastest(const Particles& p, const Box& box, Neigh
   for (std::size_t k = 1; k + 1 < most; ++k) {
     if (taken[order[k]] + taken[order[k + 1]] > 0.95 * params_.skin_m) continue;
     std::vector<char> renewed(n, 0);
-    for (std::size_t t = 0; t < k; ++t) renewed[order[t]] = 1;
-    renew(p, box, list, renewed, false, std::move(t));
+    for (std::size_t r = 0; r < k; ++r) renewed[order[r]] = 1;
+    renew(p, box, list, renewed, false, std::move(now));
     return true;
   }
   return false;
