@@ -117,6 +117,17 @@ spans=(--set run.t_end=0.03 --set output.interval=0.005 --set output.vtk_interva
        --set run.checkpoint_every=1000 --set integrator.scheme=averaged --set integrator.predictor=history
        --set integrator.corrections=2 --set integrator.span_max_periods=16 --set integrator.span_tolerance=0.3)
 agree_across_ranks spans "effect spans" "2 3" "${spans[@]}"
+# ...where the spans are at work: fewer than half the pair evaluations of every particle at every
+# step (a case without inactive particles would compare nothing of what the ranks share).
+evaluations() {  # SETS...: the wake pair evaluations of a 1-rank run
+  "${mpi[@]}" -np 1 "$prog" run "$case" -o "$work/evaluations" "$@" 2>&1 |
+    sed -n 's/^wake pair evaluations: \([0-9.e+]*\) in this run.*/\1/p'
+}
+with=$(evaluations "${spans[@]}")
+without=$(evaluations "${spans[@]}" --set integrator.span_max_periods=1)
+awk -v a="$with" -v b="$without" 'BEGIN { exit !(a > 0 && a < 0.5 * b) }' ||
+  { echo "FAIL: effect spans evaluated $with pairs against $without without them"; exit 1; }
+echo "effect spans: $with pair evaluations against $without without them"
 
 # A real SIGTERM to one rank process of 4 (not to mpirun): all stop with a checkpoint.
 "${mpi[@]}" -np 4 "$prog" run "$case" -o "$work/term" -q "${sets[@]}" --set run.t_end=0.2 > "$work/term.log" 2>&1 &
