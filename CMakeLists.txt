@@ -69,6 +69,7 @@ add_library(sonodem_core
   src/core/averaged_share.cpp
   src/core/averaged_contacts.cpp
   src/core/effect_spans.cpp
+  src/core/averaged_near.cpp
   src/core/averaged_spans.cpp
   src/core/path_history.cpp
   src/physics/periodic_state.cpp

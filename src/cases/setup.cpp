@@ -56,7 +56,8 @@ IntegratorKind integrator_kind(const CaseDef& def) {
   return def.integrator.scheme == "verlet" ? IntegratorKind::verlet : IntegratorKind::exponential;
 }
 
-std::unique_ptr<Integrator> make_integrator(const CaseDef& def, const PhysicsSet& physics, double max_step_drift_m) {
+std::unique_ptr<Integrator> make_integrator(const CaseDef& def, const PhysicsSet& physics, double max_step_drift_m,
+                                            double wake_cutoff_m) {
   if (def.integrator.scheme != "averaged") return make_resolved_integrator(integrator_kind(def));
   AveragedParams p;
   p.phase_points = static_cast<int>(def.integrator.phase_points);
@@ -68,6 +69,11 @@ std::unique_ptr<Integrator> make_integrator(const CaseDef& def, const PhysicsSet
   p.close_pairs.points = static_cast<int>(def.integrator.close_pair_points);
   p.close_pairs.sweep_fraction = def.integrator.close_pair_sweep;
   p.max_step_drift_m = max_step_drift_m;
+  if (def.integrator.corrector_reach > 0.0 && !(wake_cutoff_m > 0.0))
+    throw ConfigError(fmt::format("integrator.corrector_reach = {} is a fraction of the wake cutoff r_c, which this case "
+                                  "does not have (pair cases evaluate every pair in every pass); accepted here: 0",
+                                  def.integrator.corrector_reach));
+  p.corrector_reach_m = def.integrator.corrector_reach * wake_cutoff_m;
   p.spans.max_periods = static_cast<int>(def.integrator.span_max_periods);
   p.spans.relative_tolerance = def.integrator.span_tolerance;
   p.spans.absolute_tolerance_m_s = def.integrator.span_abs_tolerance;

@@ -109,7 +109,7 @@ Simulation make_volume_simulation(const CaseDef& def) {
   const auto smallest = std::min_element(p.radius.begin(), p.radius.end());
   check_verlet_step(def, *smallest, def.volume.density);
   // Averaged steps keep within the 5 % of the skin that the Verlet test leaves for one step.
-  auto integrator = make_integrator(def, physics, 0.04 * geo.skin_m);
+  auto integrator = make_integrator(def, physics, 0.04 * geo.skin_m, geo.cutoff_m);
   Simulation sim(std::move(p), Box::cube(geo.edge_m), std::move(physics), std::move(integrator), time_step(def),
                  std::make_unique<VerletCellStrategy>(VerletParams{geo.cutoff_m, geo.skin_m}));
   sim.enable_timing(true);

@@ -33,6 +33,19 @@ Vec3 AveragedIntegrator::path_offset(std::size_t i, double f) const {
   return begin + w * (end - begin);
 }
 
+const double* AveragedIntegrator::sample_table(const PeriodicState& s, double period) {
+  if (const auto it = sample_tables_.find(&s); it != sample_tables_.end()) return it->second.data();
+  if (sample_tables_.size() >= kSampleTables) return nullptr;
+  const int samples = params_.contact_samples;
+  std::vector<double>& t = sample_tables_[&s];
+  t.assign(2 * static_cast<std::size_t>(samples + 1), 0.0);
+  for (int k = 1; k <= samples; ++k) {  // as contacts() forms cos_at and sin_at
+    const double x = s.omega * (period * k / samples);
+    s.displacement_at(std::cos(x), std::sin(x), t[2 * k], t[2 * k + 1]);
+  }
+  return t.data();
+}
+
 std::vector<ContactPair> AveragedIntegrator::contacts(const Simulation& sim, double* first_contact_s) {
   PhaseTimer timer(const_cast<Simulation&>(sim).mutable_phase_times(), PhaseTimes::contacts);
   const Particles& p = sim.particles();
@@ -82,8 +95,10 @@ std::vector<ContactPair> AveragedIntegrator::contacts(const Simulation& sim, dou
       const int m = (g - 1) / samples, k = (g - 1) % samples + 1;
       const double tau = period * k / samples;
       double xi, zi, xj, zj;
-      si.displacement_at(cos_at[k], sin_at[k], xi, zi);
-      sj.displacement_at(cos_at[k], sin_at[k], xj, zj);
+      if (const double* t = sample_table_of_[i]) { xi = t[2 * k]; zi = t[2 * k + 1]; }
+      else si.displacement_at(cos_at[k], sin_at[k], xi, zi);
+      if (const double* t = sample_table_of_[j]) { xj = t[2 * k]; zj = t[2 * k + 1]; }
+      else sj.displacement_at(cos_at[k], sin_at[k], xj, zj);
       const double f = (m + static_cast<double>(k) / samples) / periods_;
       return d0 + f * move + Vec3{xi - xj, 0.0, zi - zj} + path_offset(i, tau / period) - path_offset(j, tau / period);
     };

@@ -87,6 +87,7 @@ void AveragedIntegrator::look_up_states(const Particles& p, double period) {
   const std::size_t n = p.size(), nq = static_cast<std::size_t>(params_.phase_points);
   state_of_.resize(n);
   table_of_.resize(n);
+  sample_table_of_.resize(n);
   mean_drift_.resize(2 * n);
   body_force_.resize(n);
   dvx_.resize(n); dvy_.resize(n); dvz_.resize(n);
@@ -101,6 +102,7 @@ void AveragedIntegrator::look_up_states(const Particles& p, double period) {
       const PeriodicState& s = states_.get(p.radius[i], p.density[i]);
       state_of_[i] = &s;
       table_of_[i] = phase_table(s, period);
+      sample_table_of_[i] = sample_table(s, period);
       mean_drift_[2 * i] = s.mean_x();
       mean_drift_[2 * i + 1] = s.mean_z();
       body_force_[i] = p.mass(i) * states_.body_acceleration(p.density[i]);
@@ -138,7 +140,7 @@ void AveragedIntegrator::evaluate_effects(Simulation& sim, const NeighbourList& 
 // Every effect at Q phase points of the middle period of the step, at the oscillating positions
 // and slips (docs/averaged.md 2): on the straight drift with the deviation of the step start
 // (predictor) or on the path the last pass integrated (corrector).
-void AveragedIntegrator::evaluate_phases(Simulation& sim, int periods, bool on_predicted_path) {
+void AveragedIntegrator::evaluate_phases(Simulation& sim, int periods, bool on_predicted_path, int pass) {
   PhaseTimer timer(sim.mutable_phase_times(), PhaseTimes::forces);
   const Particles& p = sim.particles();
   const PhysicsSet& ps = sim.physics();
@@ -177,12 +179,24 @@ void AveragedIntegrator::evaluate_phases(Simulation& sim, int periods, bool on_p
         hd[0] = ox; hd[1] = oy; hd[2] = oz; hd[3] = dvx; hd[4] = dvy; hd[5] = dvz;
       }
     };
-    // Under MPI only the particles the own rows read (the others' phase values are not used).
-    const std::size_t placed = list_sources_ ? list_sources_->size() : n;
+    // Under MPI only the particles the own rows read (the others' phase values are not used); in
+    // a near-pair corrector pass only those of the near pairs and the close pairs.
+    const bool near_pass = corrects_near_only() && pass > 0;
+    const std::vector<std::uint32_t>* to_place = near_pass ? &near_placed_ : list_sources_;
+    const std::size_t placed = to_place ? to_place->size() : n;
 #pragma omp parallel for schedule(static) if (placed >= kParallelThreshold)
-    for (std::size_t k = 0; k < placed; ++k) place(list_sources_ ? (*list_sources_)[k] : k);
-    evaluate_effects(sim, spans_.enabled() ? spans_.active_rows() : sim.neighbour_list(), list_sources_, t0 + tq,
-                     u, sums);
+    for (std::size_t k = 0; k < placed; ++k) place(to_place ? (*to_place)[k] : k);
+    const NeighbourList& rows = spans_.enabled() ? spans_.active_rows() : sim.neighbour_list();
+    if (near_pass) {  // the near pairs again, the far ones as at the first pass
+      evaluate_effects(sim, near_rows_, &near_sources_, t0 + tq, u, sums);
+      add_far(q, sums);
+    } else {
+      evaluate_effects(sim, rows, list_sources_, t0 + tq, u, sums);
+      if (corrects_near_only()) {
+        evaluate_effects(sim, near_rows_, &near_sources_, t0 + tq, u, near_sums_);
+        hold_far(q, sums, near_sums_);
+      }
+    }
     if (close_.any()) evaluate_close(sim, q, periods, on_predicted_path, sums);
 #pragma omp parallel for schedule(static) if (owned_.size() >= kParallelThreshold)
     for (std::size_t k = 0; k < owned_.size(); ++k) {  // the others' slots still hold their paths
@@ -421,10 +435,11 @@ std::int64_t AveragedIntegrator::advance(Simulation& sim, std::int64_t max_ticks
   if (spans_.enabled()) begin_spans(sim, periods);
   fine_holds_path_ = false;
   sim.capture_step_start();
-  evaluate_phases(sim, periods, predict_from_history(sim.particles(), periods, sim.dt()));
+  if (corrects_near_only()) find_near_pairs(sim);
+  evaluate_phases(sim, periods, predict_from_history(sim.particles(), periods, sim.dt()), 0);
   for (int k = 0; k < params_.corrections; ++k) {
     integrate(sim, periods, false, k == 0);  // predict the path
-    evaluate_phases(sim, periods, true);
+    evaluate_phases(sim, periods, true, k + 1);
   }
   if (spans_.enabled()) keep_effects(sim);
   integrate(sim, periods, true, true);

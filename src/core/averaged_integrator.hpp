@@ -49,6 +49,10 @@ struct AveragedParams {
   ClosePairParams close_pairs;
   // Per-particle spans of the effects (effect_spans.hpp); max_periods 1: off.
   SpanParams spans;
+  // Near-pair correction (docs/averaged.md 2): the corrector passes evaluate again only the pairs
+  // within this distance at the step start [m]; the part of the farther pairs is that of the
+  // step's first evaluation. 0: every pair in every pass.
+  double corrector_reach_m = 0.0;
 };
 
 class AveragedIntegrator final : public Integrator {
@@ -75,13 +79,26 @@ class AveragedIntegrator final : public Integrator {
   // The same at the stored sub-points (fine_slot; velocity and displacement, 4 values each) for
   // close pairs.
   const double* fine_table(const PeriodicState& s, double period_s);
+  // The lone displacement (x, z) [m] at the contact search's samples k = 1 .. contact_samples of a
+  // period, 2 (samples + 1) values, the same numbers the search would sum from the series; for at
+  // most kSampleTables states (4 KiB each at 256 samples), null for the others, which
+  // the search sums as before (averaged_contacts.cpp).
+  const double* sample_table(const PeriodicState& s, double period_s);
+  static constexpr std::size_t kSampleTables = 1024;
   void select_close_pairs(Simulation& sim);
   // The close pairs at phase point q and at its K sub-points; fills fine_ from the full sums at q.
   void evaluate_close(Simulation& sim, std::size_t q, int periods, bool on_predicted_path, const EffectSums& at_q);
   // sources: EffectContext::sources (null: all particles).
   void evaluate_effects(Simulation& sim, const NeighbourList& list, const std::vector<std::uint32_t>* sources,
                         double t_field_s, double u_m_s, EffectSums& out);
-  void evaluate_phases(Simulation& sim, int periods, bool on_predicted_path);
+  // pass: 0 for the step's first evaluation, then 1, 2, ... for the corrector passes.
+  void evaluate_phases(Simulation& sim, int periods, bool on_predicted_path, int pass);
+  bool corrects_near_only() const { return params_.corrector_reach_m > 0.0 && params_.corrections > 0; }
+  // With corrects_near_only(): the first evaluation's sums less those of near_rows_ (the far
+  // pairs' part), per (far_slot_ of an evaluated own particle, phase point), kPerPhase floats.
+  void find_near_pairs(const Simulation& sim);  // near_rows_ and far_slot_ of this step (averaged_near.cpp)
+  void hold_far(std::size_t q, const EffectSums& full, const EffectSums& near);
+  void add_far(std::size_t q, EffectSums& sums) const;
   // all: every own particle; else those whose path a new pass changes (repredicted_).
   void integrate(Simulation& sim, int periods, bool commit, bool all);
   // Fills per_phase_ with this step's first path from the kept history (particles matched by id and radius;
@@ -103,7 +120,8 @@ class AveragedIntegrator final : public Integrator {
   // phase point.
   std::vector<double> mean_drift_, body_force_;
   std::vector<double> looked_up_;  // radius [m] and density [kg/m^3] per particle that state_of_ is for
-  std::unordered_map<const PeriodicState*, std::vector<double>> tables_;
+  std::unordered_map<const PeriodicState*, std::vector<double>> tables_, sample_tables_;
+  std::vector<const double*> sample_table_of_;
   std::vector<double> dvx_, dvy_, dvz_;  // deviation at the start of the step [m/s]
   // Per (particle, phase point), 6 values in single precision (6e-8 relative, far below the error
   // of Q phase points): after an evaluation the effects (kPerPhase values), after an integration
@@ -182,6 +200,12 @@ class AveragedIntegrator final : public Integrator {
   void find_owned(Simulation& sim);
   // After an integration pass: the owners' paths (and, when `commit`, end states) on every process.
   void share_owned(Simulation& sim, bool commit, bool paths);
+  NeighbourList near_rows_;              // the rows' pairs within corrector_reach_m at the step start
+  std::vector<std::uint32_t> near_sources_;  // what near_rows_ reads
+  std::vector<std::uint32_t> near_placed_;   // that and close_sources_: what a corrector pass places
+  EffectSums near_sums_;
+  std::vector<std::uint32_t> far_slot_;  // per particle: its block in far_ (UINT32_MAX: none)
+  std::vector<float> far_;
   Particles phase_;                      // the particles at one phase point
   std::vector<double> slip_x_, slip_y_, slip_z_;
 };

@@ -86,6 +86,27 @@ void NeighbourList::copy_rows(const NeighbourList& from, const std::vector<char>
   finish();
 }
 
+void NeighbourList::copy_within(const NeighbourList& from, const Particles& p, double reach_m) {
+  bits_ = from.bits_;
+  edge_ = from.edge_;
+  shift_of_ = from.shift_of_;
+  const std::size_t rows = from.start_.size() - 1;
+  const double reach2 = reach_m * reach_m;
+  word_.clear();
+  start_.resize(rows + 1);
+  start_[0] = 0;
+  for (std::size_t i = 0; i < rows; ++i) {
+    for (std::uint32_t k = from.start_[i]; k < from.start_[i + 1]; ++k) {
+      const std::uint32_t j = from.partner(k);
+      const Vec3 s = from.shift(k);
+      const double dx = p.x[i] - (p.x[j] + s.x), dy = p.y[i] - (p.y[j] + s.y), dz = p.z[i] - (p.z[j] + s.z);
+      if (dx * dx + dy * dy + dz * dz < reach2) word_.push_back(from.word_[k]);
+    }
+    start_[i + 1] = static_cast<std::uint32_t>(word_.size());
+  }
+  finish();
+}
+
 void NeighbourList::append_rows(const NeighbourList& other) {
   const auto offset = start_.back();
   const auto used = other.start_.back();  // without its padding

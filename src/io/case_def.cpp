@@ -74,6 +74,11 @@ const std::vector<KeySpec>& case_schema() {
       {"integrator.gap_fraction", FIELD(integrator.gap_fraction), "-",
        "Averaged scheme: a step's relative drift of a pair at most this fraction of its surface gap.",
        {0.0, 1.0, true, false}},
+      {"integrator.corrector_reach", FIELD(integrator.corrector_reach), "-",
+       "Averaged scheme, volumes: the corrector passes evaluate again only the pairs closer than this fraction "
+       "of the wake cutoff r_c at the step start, the farther pairs' part held from the step's first "
+       "evaluation (0: every pair in every pass; docs/averaged.md 2).",
+       {0.0, 1.0, false, true}},
       {"integrator.close_pair_points", FIELD(integrator.close_pair_points), "-",
        "Averaged scheme: pairs that oscillate past each other close by are evaluated at this many sub-points of "
        "each phase interval, their particles integrated over them (1: off; docs/averaged.md 2).",

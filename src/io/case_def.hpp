@@ -75,6 +75,7 @@ struct IntegratorDef {
   double span_tolerance = 0.03;        // averaged: miss of the extrapolated drift at a span's end / |v_eff|
   double span_abs_tolerance = 1e-6;    // averaged: ... plus this [m/s]
   bool span_coast = true;              // averaged: inactive particles coast on their extrapolated chord
+  double corrector_reach = 0.0;        // averaged: corrector passes re-evaluate pairs within this x r_c (0: all)
   // averaged: width in ln R of the size classes sharing a periodic state; default 0 (exact) for
   // pair cases, 1e-4 for volumes (state_class_width())
   std::optional<double> state_class_width;

@@ -129,6 +129,10 @@ awk -v a="$with" -v b="$without" 'BEGIN { exit !(a > 0 && a < 0.5 * b) }' ||
   { echo "FAIL: effect spans evaluated $with pairs against $without without them"; exit 1; }
 echo "effect spans: $with pair evaluations against $without without them"
 
+# The near-pair corrector (docs/averaged.md 2) with the spans: the far part each owner holds.
+near=("${spans[@]}" --set integrator.corrector_reach=0.3)
+agree_across_ranks near "near-pair corrector" "2 3" "${near[@]}"
+
 # A real SIGTERM to one rank process of 4 (not to mpirun): all stop with a checkpoint.
 "${mpi[@]}" -np 4 "$prog" run "$case" -o "$work/term" -q "${sets[@]}" --set run.t_end=0.2 > "$work/term.log" 2>&1 &
 launcher=$!

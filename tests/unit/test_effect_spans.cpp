@@ -1,11 +1,14 @@
 // Per-particle effect spans of the averaged integrator (core/effect_spans.hpp, docs/averaged.md 3):
 // without slack they are the plain scheme bit for bit; with it they save evaluations and stay
 // close to the plain scheme; they are independent of the thread count and survive a resume.
+// Also the near-pair correction (integrator.corrector_reach, core/averaged_near.cpp), which saves
+// evaluations in the same volumes.
 #include <gtest/gtest.h>
 
 #include <omp.h>
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <map>
 
@@ -75,9 +78,9 @@ CaseDef oseen_volume(const std::vector<std::string>& extra) {
   return load_case(kFlyash, sets);
 }
 
-void expect_close(const Outcome& plain, const Outcome& spans) {
-  // Positions of the particles that merged in neither run, against their drift relative to the
-  // mean (the box is far larger than any displacement here: no image is needed).
+// The rms position difference of the particles that merged in neither run, relative to their rms
+// drift from the mean (the box is far larger than any displacement here: no image is needed).
+double relative_rms(const Outcome& plain, const Outcome& spans) {
   double err2 = 0.0, drift2 = 0.0;
   Vec3 mean{};
   std::size_t n = 0;
@@ -91,9 +94,11 @@ void expect_close(const Outcome& plain, const Outcome& spans) {
     drift2 += dot(d, d);
     ++n;
   }
-  ASSERT_GT(n, 300u);
-  EXPECT_LT(std::sqrt(err2 / drift2), 0.02) << "rms error " << std::sqrt(err2 / n) << " m";
+  EXPECT_GT(n, 300u);
+  return std::sqrt(err2 / drift2);
 }
+
+void expect_close(const Outcome& plain, const Outcome& spans) { EXPECT_LT(relative_rms(plain, spans), 0.02); }
 }  // namespace
 
 TEST(EffectSpans, SaveEvaluationsAndStayCloseToThePlainScheme) {
@@ -207,4 +212,81 @@ TEST(NeighbourList, CopyRowsHoldsExactlyWhatItKeeps) {
   ASSERT_EQ(some.entries(), 2u * 199u);
   const std::size_t words = some.entries() + NeighbourList::kPadding, starts = 201;
   EXPECT_EQ(some.bytes(), (words + starts) * sizeof(std::uint32_t));
+}
+
+TEST(NeighbourList, CopyWithinKeepsExactlyThePairsWithinReach) {
+  Simulation sim = make_volume_simulation(volume(0.001));
+  sim.update_neighbours();
+  const NeighbourList& all = sim.neighbour_list();
+  const Particles& p = sim.particles();
+  const double edge = sim.box().edge;
+  // The largest pair distance of the list: the reach is a fraction of it.
+  double far = 0.0;
+  auto distance = [&](std::size_t i, std::uint32_t k) {
+    const auto im = all.image(k);
+    const std::uint32_t j = all.partner(k);
+    const Vec3 d = p.position(i) - (p.position(j) + Vec3{im[0] * edge, im[1] * edge, im[2] * edge});
+    return std::sqrt(dot(d, d));
+  };
+  for (std::size_t i = 0; i < p.size(); ++i)
+    for (std::uint32_t k = all.begin(i); k < all.end(i); ++k) far = std::max(far, distance(i, k));
+  NeighbourList near;
+  near.copy_within(all, p, 0.4 * far);
+  ASSERT_EQ(near.particles(), all.particles());
+  std::size_t kept = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    std::uint32_t m = near.begin(i);
+    for (std::uint32_t k = all.begin(i); k < all.end(i); ++k) {
+      if (distance(i, k) >= 0.4 * far) continue;
+      ASSERT_LT(m, near.end(i)) << "row " << i;
+      EXPECT_EQ(near.partner(m), all.partner(k));
+      EXPECT_EQ(near.image(m), all.image(k));
+      ++m;
+      ++kept;
+    }
+    EXPECT_EQ(m, near.end(i)) << "row " << i;
+  }
+  EXPECT_GT(kept, 0u);
+  EXPECT_LT(kept, all.entries());
+}
+
+TEST(CorrectorReach, NearPairsAloneCorrectedStayCloseAndSaveEvaluations) {
+  // The far pairs' part held from the first evaluation moves the positions by far less than the
+  // drift; without it (a missing far part) the error would be of the order of the drift itself.
+  const Outcome full = run(oseen_volume({}));
+  const Outcome near = run(oseen_volume({"integrator.corrector_reach=0.3"}));
+  EXPECT_LT(near.evaluations * 10, full.evaluations * 7) << near.evaluations << " of " << full.evaluations;
+  EXPECT_LT(relative_rms(full, near), 0.02);
+  // With every pair of the list near (a reach beyond the key's range, set here directly), the far
+  // part is exactly zero and the corrector passes evaluate exactly the full rows: the same motion
+  // bit for bit (only the count of evaluations differs, by the first pass's near evaluation).
+  CaseDef all_near = oseen_volume({"run.t_end=0.01"});
+  all_near.integrator.corrector_reach = 3.0;
+  const Outcome same = run(all_near), reference = run(oseen_volume({"run.t_end=0.01"}));
+  EXPECT_GT(same.evaluations, reference.evaluations);
+  EXPECT_TRUE(same.at == reference.at);
+  EXPECT_NE(near.hash, full.hash);
+}
+
+TEST(CorrectorReach, IndependentOfThreadCountWithSpans) {
+  const CaseDef def = oseen_volume({"integrator.corrector_reach=0.3", "integrator.span_max_periods=16",
+                                    "integrator.span_tolerance=0.3", "volume.count=600", "run.t_end=0.003"});
+  const int threads = omp_get_max_threads();
+  omp_set_num_threads(1);
+  const Outcome one = run(def);
+  omp_set_num_threads(2);
+  const Outcome two = run(def);
+  omp_set_num_threads(threads);
+  EXPECT_EQ(one.hash, two.hash);
+}
+
+TEST(CorrectorReach, BadSettingsAreRefusedByName) {
+  for (const char* bad : {"integrator.corrector_reach=1", "integrator.corrector_reach=-0.1"}) {
+    const std::string e = error_of([&] { volume(0.01, {bad}); });
+    EXPECT_NE(e.find("integrator.corrector_reach"), std::string::npos) << e;
+  }
+  // A pair case has no cutoff to take the fraction of: refused, not ignored.
+  const std::string pair = error_of(
+      [] { run_pair(load_case(kPairs, {"integrator.scheme=averaged", "integrator.corrector_reach=0.3"})); });
+  EXPECT_NE(pair.find("integrator.corrector_reach = 0.3"), std::string::npos) << pair;
 }
