@@ -123,3 +123,10 @@ static void BM_Period142dB2664_AveragedQ8TwoCorrectionsSpans(benchmark::State& s
                      "integrator.close_pair_sweep=0.4"});
 }
 BENCHMARK(BM_Period142dB2664_AveragedQ8TwoCorrectionsSpans)->Unit(benchmark::kMillisecond)->MinTime(3.0);
+// The same with the near-pair correction (docs/averaged.md 2): the corrector passes evaluate again
+// only the pairs within 0.3 r_c.
+static void BM_Period142dB2664_AveragedQ8TwoCorrectionsSpansNear(benchmark::State& s) {
+  run_history(s, 2, {"integrator.span_max_periods=16", "integrator.span_tolerance=0.3", "integrator.phase_points=8",
+                     "integrator.close_pair_sweep=0.4", "integrator.corrector_reach=0.3"});
+}
+BENCHMARK(BM_Period142dB2664_AveragedQ8TwoCorrectionsSpansNear)->Unit(benchmark::kMillisecond)->MinTime(3.0);

@@ -11,6 +11,8 @@
 #   SCHEME averaged: the period-averaged integrator with the settings docs/configuration.md
 #   recommends for volumes (history predictor, 2 corrections); a step is one acoustic period.
 #   Writes docs/bench/mpi_scaling-<host>[-averaged].csv.
+#   SETS="key=value ..." adds settings to every run (e.g. the spans and the near-pair correction
+#   of docs/averaged.md 6); SUFFIX=-name is added to the CSV's name.
 #   REPEATS=R (default 1) runs the three configurations R times, in turn (1 rank, 2 ranks, 1 rank
 #   with 2N; then again), and the efficiencies and the model use each configuration's median:
 #   single runs on a shared host scatter by up to 10 %.
@@ -30,8 +32,9 @@ else
   extra=(--set integrator.scheme="$scheme")
   suffix=
 fi
+for kv in ${SETS:-}; do extra+=(--set "$kv"); done
 t_end=$(python3 -c "print($steps * $dt)")
-out=docs/bench/mpi_scaling-$(hostname -s 2>/dev/null || echo host)$suffix.csv
+out=docs/bench/mpi_scaling-$(hostname -s 2>/dev/null || echo host)$suffix${SUFFIX:-}.csv
 work=${TMPDIR:-/tmp}/sonodem_mpi_scaling
 mkdir -p docs/bench "$work"
 echo "kind,ranks,n,steps,loop_s,s_per_step,forces_s,neighbours_s,cpu_max_s,cpu_sum_s,cpu_s_per_step,bytes_per_step,max_rss_mb_per_rank,repeat" > "$out"
