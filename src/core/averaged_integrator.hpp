@@ -94,9 +94,10 @@ class AveragedIntegrator final : public Integrator {
   // pass: 0 for the step's first evaluation, then 1, 2, ... for the corrector passes.
   void evaluate_phases(Simulation& sim, int periods, bool on_predicted_path, int pass);
   bool corrects_near_only() const { return params_.corrector_reach_m > 0.0 && params_.corrections > 0; }
-  // With corrects_near_only(): the first evaluation's sums less those of near_rows_ (the far
-  // pairs' part), per (far_slot_ of an evaluated own particle, phase point), kPerPhase floats.
-  void find_near_pairs(const Simulation& sim);  // near_rows_ and far_slot_ of this step (averaged_near.cpp)
+  // The near-pair correction (averaged_near.cpp): this step's near_rows_ and far_slot_; at phase
+  // point q of the first evaluation the far part (its sums less those of near_rows_) is held, and
+  // in the corrector passes added back.
+  void find_near_pairs(const Simulation& sim);
   void hold_far(std::size_t q, const EffectSums& full, const EffectSums& near);
   void add_far(std::size_t q, EffectSums& sums) const;
   // all: every own particle; else those whose path a new pass changes (repredicted_).
@@ -205,7 +206,7 @@ class AveragedIntegrator final : public Integrator {
   std::vector<std::uint32_t> near_placed_;   // that and close_sources_: what a corrector pass places
   EffectSums near_sums_;
   std::vector<std::uint32_t> far_slot_;  // per particle: its block in far_ (UINT32_MAX: none)
-  std::vector<float> far_;
+  std::vector<float> far_;               // per (far_slot_, phase point): the far part, kPerPhase floats
   Particles phase_;                      // the particles at one phase point
   std::vector<double> slip_x_, slip_y_, slip_z_;
 };
