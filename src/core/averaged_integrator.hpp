@@ -81,8 +81,8 @@ class AveragedIntegrator final : public Integrator {
   const double* fine_table(const PeriodicState& s, double period_s);
   // The lone displacement (x, z) [m] at the contact search's samples k = 1 .. contact_samples of a
   // period, 2 (samples + 1) values, the same numbers the search would sum from the series; for at
-  // most kSampleTables states (4 KiB each at 256 samples), null for the others, which
-  // the search sums as before (averaged_contacts.cpp).
+  // most kSampleTables states (4 KiB each at 256 samples; the first ones met, kept for the run),
+  // null for the others, which the search sums as before (averaged_contacts.cpp).
   const double* sample_table(const PeriodicState& s, double period_s);
   static constexpr std::size_t kSampleTables = 1024;
   void select_close_pairs(Simulation& sim);
@@ -206,7 +206,7 @@ class AveragedIntegrator final : public Integrator {
   std::vector<std::uint32_t> near_placed_;   // that and close_sources_: what a corrector pass places
   EffectSums near_sums_;
   std::vector<std::uint32_t> far_slot_;  // per particle: its block in far_ (UINT32_MAX: none)
-  std::vector<float> far_;               // per (far_slot_, phase point): the far part, kPerPhase floats
+  std::vector<float> far_;               // per (far_slot_, phase point): the far part, w [m/s] (3) and F [N] (3)
   Particles phase_;                      // the particles at one phase point
   std::vector<double> slip_x_, slip_y_, slip_z_;
 };
