@@ -126,11 +126,11 @@ void AveragedIntegrator::look_up_states(const Particles& p, double period) {
 // MPI only the own rows are evaluated, and only their sums are read.
 void AveragedIntegrator::evaluate_effects(Simulation& sim, const NeighbourList& list,
                                           const std::vector<std::uint32_t>* sources, double t_field, double u,
-                                          EffectSums& out) {
+                                          EffectSums& out, const std::vector<char>* rows) {
   const PhysicsSet& ps = sim.physics();
   out.reset(phase_.size());
   const EffectContext ctx{phase_, list, sim.box(), ps.gas, ps.drag, ps.field, t_field, u, slip_x_, slip_y_, slip_z_,
-                          sources};
+                          sources, rows};
   for (const auto& effect : ps.effects) effect->accumulate(ctx, out);
   // Under MPI each process reads only its own rows' sums (the owners integrate their particles);
   // the counts are summed over the processes once per step.
@@ -186,12 +186,13 @@ void AveragedIntegrator::evaluate_phases(Simulation& sim, int periods, bool on_p
     const std::size_t placed = to_place ? to_place->size() : n;
 #pragma omp parallel for schedule(static) if (placed >= kParallelThreshold)
     for (std::size_t k = 0; k < placed; ++k) place(to_place ? (*to_place)[k] : k);
-    const NeighbourList& rows = spans_.enabled() ? spans_.active_rows() : sim.neighbour_list();
+    const NeighbourList& list = spans_.enabled() ? spans_.active_list() : sim.neighbour_list();
+    const std::vector<char>* rows = spans_.enabled() ? spans_.active_flags() : nullptr;
     if (near_pass) {  // the near pairs again, the far ones as at the first pass
       evaluate_effects(sim, near_rows_, &near_sources_, t0 + tq, u, sums);
       add_far(q, sums);
     } else {
-      evaluate_effects(sim, rows, list_sources_, t0 + tq, u, sums);
+      evaluate_effects(sim, list, list_sources_, t0 + tq, u, sums, rows);
       if (corrects_near_only()) {
         evaluate_effects(sim, near_rows_, &near_sources_, t0 + tq, u, near_sums_);
         hold_far(q, sums, near_sums_);

@@ -88,9 +88,9 @@ class AveragedIntegrator final : public Integrator {
   void select_close_pairs(Simulation& sim);
   // The close pairs at phase point q and at its K sub-points; fills fine_ from the full sums at q.
   void evaluate_close(Simulation& sim, std::size_t q, int periods, bool on_predicted_path, const EffectSums& at_q);
-  // sources: EffectContext::sources (null: all particles).
+  // sources, rows: EffectContext::sources and rows (null: all particles, all rows).
   void evaluate_effects(Simulation& sim, const NeighbourList& list, const std::vector<std::uint32_t>* sources,
-                        double t_field_s, double u_m_s, EffectSums& out);
+                        double t_field_s, double u_m_s, EffectSums& out, const std::vector<char>* rows = nullptr);
   // pass: 0 for the step's first evaluation, then 1, 2, ... for the corrector passes.
   void evaluate_phases(Simulation& sim, int periods, bool on_predicted_path, int pass);
   bool corrects_near_only() const { return params_.corrector_reach_m > 0.0 && params_.corrections > 0; }

@@ -21,8 +21,9 @@ using averaged::kPerPhase;
 
 void AveragedIntegrator::find_near_pairs(const Simulation& sim) {
   const Particles& p = sim.particles();
-  const NeighbourList& rows = spans_.enabled() ? spans_.active_rows() : sim.neighbour_list();
-  near_rows_.copy_within(rows, p, params_.corrector_reach_m);  // at the step start's mean positions
+  const NeighbourList& list = spans_.enabled() ? spans_.active_list() : sim.neighbour_list();
+  const std::vector<char>* rows = spans_.enabled() ? spans_.active_flags() : nullptr;
+  near_rows_.copy_within(list, p, params_.corrector_reach_m, rows);  // at the step start's mean positions
   near_rows_.sources(near_sources_);
   near_placed_.clear();
   if (close_.any())

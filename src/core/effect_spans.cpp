@@ -69,8 +69,13 @@ void EffectSpans::begin_step(const Particles& p, const NeighbourList& rows, cons
     matched_.assign(n, 0);
   }
   rows_ = &rows;
-  all_active_ = std::find(active_.begin(), active_.end(), 0) == active_.end();
-  if (!all_active_) active_rows_.copy_rows(rows, active_);
+  const auto active = static_cast<std::size_t>(std::count(active_.begin(), active_.end(), 1));
+  all_active_ = active == n;
+  copied_ = !all_active_ && static_cast<double>(active) < kCopyBelow * static_cast<double>(n);
+  if (copied_)
+    active_rows_.copy_rows(rows, active_);
+  else
+    active_rows_ = NeighbourList();  // not held while the list is read in place
 }
 
 void EffectSpans::effects_now(std::size_t i, float* out) const {

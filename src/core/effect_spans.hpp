@@ -48,10 +48,15 @@ class EffectSpans {
   // The effects of the others are extrapolated to the step's middle period.
   void begin_step(const Particles& p, const NeighbourList& rows, const ClosePairs& close, int periods);
   bool active(std::size_t i) const { return active_[i] != 0; }
-  // The rows of the active particles (the others empty).
-  // When every particle is active that is `rows` itself: no copy is made (a copy of the whole
-  // list would double its memory).
-  const NeighbourList& active_rows() const { return all_active_ ? *rows_ : active_rows_; }
+  // What an evaluation of this step reads: a list and the flags of its rows to evaluate
+  // (EffectContext::rows; null: every row). Every particle active: `rows` itself. Fewer than
+  // kCopyBelow of them (most steps once the spans have settled): a copy of their rows, small and
+  // contiguous, as the row kernels read best (in place, scattered rows cost the wake kernel 5 %).
+  // Otherwise `rows` in place with a flag per row: a copy would hold up to the whole list again
+  // (0.36 KiB per particle at 10^5 particles, a = 432, early in a run).
+  static constexpr double kCopyBelow = 0.25;
+  const NeighbourList& active_list() const { return copied_ ? active_rows_ : *rows_; }
+  const std::vector<char>* active_flags() const { return all_active_ || copied_ ? nullptr : &active_; }
   // The effects an inactive particle integrates with at this step: per phase point w (3) [m/s],
   // F (3) [N] (less the body forces), into out (6 Q floats).
   void effects_now(std::size_t i, float* out) const;
@@ -115,8 +120,9 @@ class EffectSpans {
   std::vector<char> matched_, active_;
   std::vector<float> close_hash_;    // this step's two hashes per particle
   double lead_ = 0.0;
-  NeighbourList active_rows_;
+  NeighbourList active_rows_;            // when copied_
   const NeighbourList* rows_ = nullptr;  // this step's list
+  bool copied_ = false;
   bool all_active_ = true;
 };
 

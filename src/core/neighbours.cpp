@@ -86,7 +86,8 @@ void NeighbourList::copy_rows(const NeighbourList& from, const std::vector<char>
   finish();
 }
 
-void NeighbourList::copy_within(const NeighbourList& from, const Particles& p, double reach_m) {
+void NeighbourList::copy_within(const NeighbourList& from, const Particles& p, double reach_m,
+                                const std::vector<char>* keep) {
   bits_ = from.bits_;
   edge_ = from.edge_;
   shift_of_ = from.shift_of_;
@@ -96,7 +97,8 @@ void NeighbourList::copy_within(const NeighbourList& from, const Particles& p, d
   start_.resize(rows + 1);
   start_[0] = 0;
   for (std::size_t i = 0; i < rows; ++i) {
-    for (std::uint32_t k = from.start_[i]; k < from.start_[i + 1]; ++k) {
+    const bool kept = !keep || (*keep)[i] != 0;
+    for (std::uint32_t k = from.start_[i]; kept && k < from.start_[i + 1]; ++k) {
       const std::uint32_t j = from.partner(k);
       const Vec3 s = from.shift(k);
       const double dx = p.x[i] - (p.x[j] + s.x), dy = p.y[i] - (p.y[j] + s.y), dz = p.z[i] - (p.z[j] + s.z);

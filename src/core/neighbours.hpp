@@ -91,12 +91,13 @@ class NeighbourList {
   // Ends a build: pads past the last row (see kPadding).
   void finish();
   // This list becomes `from` with only the rows where keep[i] != 0 (the others empty, as under
-  // MPI): the rows a step evaluates when the other particles keep their effects (effect_spans.hpp).
+  // MPI): the rows a step evaluates when few particles renew their effects (effect_spans.hpp).
   void copy_rows(const NeighbourList& from, const std::vector<char>& keep);
   // This list becomes the entries of `from` whose pair lies within reach_m at p's positions,
-  // |x_i - (x_j + shift)| < reach_m, in the rows and order of `from`: the near pairs that the
-  // averaged integrator's corrector passes evaluate again (docs/averaged.md 2).
-  void copy_within(const NeighbourList& from, const Particles& p, double reach_m);
+  // |x_i - (x_j + shift)| < reach_m, in the rows and order of `from`, of the rows with
+  // keep[i] != 0 only (null: every row; the others empty): the near pairs that the averaged
+  // integrator's corrector passes evaluate again (docs/averaged.md 2).
+  void copy_within(const NeighbourList& from, const Particles& p, double reach_m, const std::vector<char>* keep = nullptr);
   // Appends the rows of another list (built for the next particles, same edge) to this one.
   void append_rows(const NeighbourList& other);
   // After merges: drops removed particles (new_index == UINT32_MAX) and renumbers the rest,

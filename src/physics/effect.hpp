@@ -35,6 +35,14 @@ struct EffectContext {
   // null: all. The others' per-particle terms are neither computed nor read (the close pairs of
   // the averaged integrator, another process's particles).
   const std::vector<std::uint32_t>* sources = nullptr;
+  // The rows to evaluate, rows[i] != 0 (null: every row): with effect spans only the particles
+  // whose effects are renewed at this step (effect_spans.hpp). A row left out adds nothing, as an
+  // empty row would; the list is read in place rather than copied without the others' rows.
+  const std::vector<char>* rows = nullptr;
+  // Whether row i has partners to evaluate.
+  bool evaluates(std::size_t i) const {
+    return (!rows || (*rows)[i] != 0) && neighbours.end(i) != neighbours.begin(i);
+  }
 };
 
 // f(j) for every source particle j of ctx.

@@ -141,6 +141,7 @@ void RadiationPressure<Evaluator>::accumulate(const EffectContext& ctx, EffectSu
     }
   }
   auto row = [&](std::size_t m) -> std::uint64_t {
+    if (!ctx.evaluates(m)) return 0;
     Vec3 f;
     std::uint64_t count = 0;
     if (use_kernel && nl.end(m) - nl.begin(m) >= NeighbourList::kPadding) {

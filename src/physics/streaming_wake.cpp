@@ -143,6 +143,7 @@ void StreamingWake::accumulate(const EffectContext& ctx, EffectSums& sums) const
   std::uint64_t count = 0;
 #pragma omp parallel for schedule(dynamic, 16) reduction(+ : count) if (p.size() > 256)
   for (std::size_t i = 0; i < p.size(); ++i) {
+    if (!ctx.evaluates(i)) continue;
     double w[3] = {0.0, 0.0, 0.0};
     if (rows_kernel) {
       count += streaming_row(d, p.x[i], p.y[i], p.z[i], nl.begin(i), nl.end(i), w);

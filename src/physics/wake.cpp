@@ -131,7 +131,7 @@ void Wake::accumulate(const EffectContext& ctx, EffectSums& sums) const {
   auto long_row = [&](std::size_t i, double* w) { return wake_row(d, i, nl.begin(i), nl.end(i), w); };
 #endif
   auto row = [&](std::size_t i) -> std::uint64_t {
-    if (nl.end(i) == nl.begin(i)) return 0;  // no partners (or, under MPI, another rank's row)
+    if (!ctx.evaluates(i)) return 0;  // no partners, not renewed (spans) or, under MPI, another rank's row
     double w[3];
     const std::uint64_t count =
         nl.end(i) - nl.begin(i) < kShortRow

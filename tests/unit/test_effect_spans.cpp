@@ -214,7 +214,7 @@ TEST(NeighbourList, CopyRowsHoldsExactlyWhatItKeeps) {
   EXPECT_EQ(some.bytes(), (words + starts) * sizeof(std::uint32_t));
 }
 
-TEST(NeighbourList, CopyWithinKeepsExactlyThePairsWithinReach) {
+TEST(NeighbourList, CopyWithinKeepsExactlyThePairsWithinReachOfTheKeptRows) {
   Simulation sim = make_volume_simulation(volume(0.001));
   sim.update_neighbours();
   const NeighbourList& all = sim.neighbour_list();
@@ -230,12 +230,23 @@ TEST(NeighbourList, CopyWithinKeepsExactlyThePairsWithinReach) {
   };
   for (std::size_t i = 0; i < p.size(); ++i)
     for (std::uint32_t k = all.begin(i); k < all.end(i); ++k) far = std::max(far, distance(i, k));
-  NeighbourList near;
+  NeighbourList near, near_some;
   near.copy_within(all, p, 0.4 * far);
+  std::vector<char> some(p.size(), 0);  // the rows of the active particles only (effect spans)
+  for (std::size_t i = 1; i < p.size(); i += 2) some[i] = 1;
+  near_some.copy_within(all, p, 0.4 * far, &some);
   ASSERT_EQ(near.particles(), all.particles());
+  ASSERT_EQ(near_some.particles(), all.particles());
   std::size_t kept = 0;
   for (std::size_t i = 0; i < p.size(); ++i) {
     std::uint32_t m = near.begin(i);
+    if (some[i]) {
+      ASSERT_EQ(near_some.end(i) - near_some.begin(i), near.end(i) - near.begin(i)) << "row " << i;
+      for (std::uint32_t k = near.begin(i), s = near_some.begin(i); k < near.end(i); ++k, ++s)
+        EXPECT_EQ(near_some.partner(s), near.partner(k));
+    } else {
+      EXPECT_EQ(near_some.end(i), near_some.begin(i)) << "row " << i;
+    }
     for (std::uint32_t k = all.begin(i); k < all.end(i); ++k) {
       if (distance(i, k) >= 0.4 * far) continue;
       ASSERT_LT(m, near.end(i)) << "row " << i;

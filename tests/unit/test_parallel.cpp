@@ -167,6 +167,8 @@ TEST(RankCheckpoint, ARankReadsOnlyItsOwnRowsOfTheSavedList) {
   }
 }
 
+// Also the rows of EffectContext::rows (effect spans: the list is read in place): a row left out
+// adds nothing and costs no evaluation, a row kept gets exactly its full sums.
 TEST(PartitionedVerlet, EffectsReadOnlyTheSourcesOfTheOwnRows) {
   const double edge = 1e-3, rc = 0.25 * edge;
   std::mt19937_64 rng(11);
@@ -203,7 +205,9 @@ TEST(PartitionedVerlet, EffectsReadOnlyTheSourcesOfTheOwnRows) {
     e.push_back(std::make_unique<StreamingWake>(StreamingWakeParams{rc, true, default_streaming_table()}));
     return e;
   };
-  const auto effects = make_effects(), fresh = make_effects();
+  const auto effects = make_effects(), fresh = make_effects(), masked = make_effects();
+  std::vector<char> some_rows(n, 0);
+  for (std::size_t i = 0; i < n; i += 3) some_rows[i] = 1;
   std::vector<double> sx(n), sy(n), sz(n);
   for (std::size_t j = 0; j < n; ++j) { sx[j] = 0.5 - p.vx[j]; sy[j] = -p.vy[j]; sz[j] = -p.vz[j]; }
   Particles wrong = p;
@@ -218,12 +222,20 @@ TEST(PartitionedVerlet, EffectsReadOnlyTheSourcesOfTheOwnRows) {
     effect->accumulate(EffectContext{p, mine, box, ps.gas, ps.drag, ps.field, 1e-4, 0.3, sx, sy, sz}, full);
     fresh[e]->accumulate(EffectContext{wrong, mine, box, ps.gas, ps.drag, ps.field, 1e-4, 0.3, wx, wy, wz, &sources},
                          restricted);
+    EffectSums some;
+    some.reset(n);
+    masked[e]->accumulate(
+        EffectContext{p, mine, box, ps.gas, ps.drag, ps.field, 1e-4, 0.3, sx, sy, sz, &sources, &some_rows}, some);
     EXPECT_GT(full.pair_evaluations, 0u) << effect->name();
     EXPECT_EQ(restricted.pair_evaluations, full.pair_evaluations) << effect->name();
+    EXPECT_GT(some.pair_evaluations, full.pair_evaluations / 6) << effect->name();
+    EXPECT_LT(some.pair_evaluations, full.pair_evaluations / 2) << effect->name();
     for (std::size_t i = 0; i < n; ++i) {
       if (mine.begin(i) == mine.end(i)) continue;
-      for (auto m : {&EffectSums::wx, &EffectSums::wy, &EffectSums::wz, &EffectSums::fx, &EffectSums::fy, &EffectSums::fz})
+      for (auto m : {&EffectSums::wx, &EffectSums::wy, &EffectSums::wz, &EffectSums::fx, &EffectSums::fy, &EffectSums::fz}) {
         ASSERT_EQ((restricted.*m)[i], (full.*m)[i]) << effect->name() << " particle " << i;
+        ASSERT_EQ((some.*m)[i], some_rows[i] ? (full.*m)[i] : 0.0) << effect->name() << " particle " << i;
+      }
     }
   }
 }
