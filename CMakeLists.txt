@@ -77,6 +77,7 @@ add_library(sonodem_core
   src/io/csv.cpp
   src/io/case_def.cpp
   src/io/case_limits.cpp
+  src/io/case_unused.cpp
   src/io/volume_outputs.cpp
   src/io/checkpoint.cpp
   src/io/run_info.cpp

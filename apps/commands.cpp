@@ -85,8 +85,14 @@ int run_pair_case(const CaseDef& def, const fs::path& out_dir) {
 }
 }  // namespace
 
+void warn_unused_keys(const CaseDef& def, const CommonOptions& opt) {
+  if (opt.comm && !opt.comm->root()) return;
+  for (const std::string& w : unused_keys(def)) fmt::print(stderr, "sonodem: warning: {}\n", w);
+}
+
 int cmd_run(const fs::path& case_file, const fs::path& out_dir, const CommonOptions& opt) {
   const CaseDef def = load_case(case_file, opt.sets);
+  warn_unused_keys(def, opt);
   if (def.is_pair()) return opt.comm && !opt.comm->root() ? 0 : run_pair_case(def, out_dir);  // one rank
   return run_volume(def, {out_dir, opt.quiet, opt.interrupt_at_step, opt.comm, opt.bricks});
 }
@@ -95,7 +101,7 @@ int cmd_resume(const fs::path& dir, const CommonOptions& opt) {
   if (!fs::exists(dir / "checkpoint.bin"))
     throw ConfigError(fmt::format("'{}' holds no checkpoint.bin: not a volume run directory", dir.string()));
   const CaseDef def = load_case(dir / "case.toml");
-  return resume_volume(def, {dir, opt.quiet, opt.interrupt_at_step, opt.comm, opt.bricks});
+  return resume_volume(def, {dir, opt.quiet, opt.interrupt_at_step, opt.comm, opt.bricks, opt.t_end});
 }
 
 int cmd_plot(const fs::path& dir) {
@@ -111,6 +117,7 @@ int cmd_plot(const fs::path& dir) {
 
 int cmd_pairs(const fs::path& config, const fs::path& table, const fs::path& output, const CommonOptions& opt) {
   const CaseDef base = load_case(config, opt.sets);
+  warn_unused_keys(base, opt);
   const CsvTable rows = read_csv(table);
   const auto cases = pair_cases_from_table(base, rows, table.string());
   const auto results = run_pair_cases(cases);

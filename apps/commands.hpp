@@ -8,6 +8,7 @@
 
 namespace sonodem {
 class Comm;
+struct CaseDef;
 }
 
 namespace sonodem::app {
@@ -18,6 +19,7 @@ struct CommonOptions {
   std::int64_t interrupt_at_step = -1;  // testing hook: act as if SIGINT came after this step
   Comm* comm = nullptr;                 // MPI_COMM_WORLD in the MPI build; nullptr: one process
   std::array<int, 3> bricks{0, 0, 0};   // --bricks PXxPYxPZ; zeros: chosen from the rank count
+  std::string t_end;                    // resume --t-end: continue to this run.t_end [s] ("" the case's)
 };
 
 struct EnsembleOptions {
@@ -27,6 +29,10 @@ struct EnsembleOptions {
   int groups = 0;            // --groups; 0: one group per rank (at most one per member)
   bool plot = true;
 };
+
+// One "sonodem: warning:" line on standard error per key the case sets but does not use
+// (unused_keys), from the first rank only.
+void warn_unused_keys(const CaseDef& def, const CommonOptions& opt);
 
 int cmd_run(const std::filesystem::path& case_file, const std::filesystem::path& out_dir, const CommonOptions& opt);
 int cmd_pairs(const std::filesystem::path& config, const std::filesystem::path& table,

@@ -34,6 +34,7 @@ int cmd_ensemble(const EnsembleOptions& e, const CommonOptions& opt) {
     if (defs.back().is_pair())
       throw ConfigError(fmt::format("ensemble: '{}' is a pair case; ensembles run volume cases", e.case_file.string()));
   }
+  warn_unused_keys(defs.front(), opt);  // the members differ in their seed and the swept key only
   const int ranks = world.size();
   const int groups = std::clamp(e.groups > 0 ? e.groups : ranks, 1, std::min<int>(ranks, static_cast<int>(members.size())));
   if (e.groups > ranks)

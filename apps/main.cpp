@@ -75,6 +75,8 @@ int main(int argc, char** argv) {
   fs::path resume_dir, plot_dir;
   auto* resume = app.add_subcommand("resume", "Continue an interrupted volume run from its checkpoint");
   resume->add_option("dir", resume_dir, "Run directory")->required();
+  resume->add_option("--t-end", common.t_end,
+                     "Continue to this simulated time [s] instead of the case's run.t_end (extends a finished run)");
   add_run_flags(resume);
   auto* plot = app.add_subcommand("plot", "Plot N/N0(t) and the size distribution of a volume run (PNG)");
   plot->add_option("dir", plot_dir, "Run directory")->required();

@@ -66,6 +66,11 @@ target_compile_definitions(sonodem_streaming_validation PRIVATE SONODEM_SOURCE_D
 set(EX ${PROJECT_SOURCE_DIR}/examples/gonzalez2003/pairs.toml)
 add_test(NAME cli.unknown_key COMMAND sonodem run ${EX} --set acoustic.freq=700)
 set_tests_properties(cli.unknown_key PROPERTIES WILL_FAIL FALSE PASS_REGULAR_EXPRESSION "unknown key 'acoustic.freq'.*did you mean 'acoustic.frequency'")
+# A valid key the case does not use: a warning that names it and why, and the run goes on.
+add_test(NAME cli.unused_key_warns COMMAND sonodem run ${EX} --set volume.count=500 --set integrator.phase_points=8
+         -o ${CMAKE_CURRENT_BINARY_DIR}/cli_unused_key)
+set_tests_properties(cli.unused_key_warns PROPERTIES PASS_REGULAR_EXPRESSION
+  "warning: integrator.phase_points = 8 has no effect: it applies to integrator.scheme = \"averaged\".*warning: volume.count = 500 has no effect: it applies to volume cases.*agglomeration time: 14\\.6")
 add_test(NAME cli.missing_file COMMAND sonodem run ${PROJECT_SOURCE_DIR}/no/such/case.toml)
 set_tests_properties(cli.missing_file PROPERTIES PASS_REGULAR_EXPRESSION "cannot open case file")
 add_test(NAME cli.version COMMAND sonodem --version)
@@ -112,7 +117,7 @@ add_test(NAME cli.sigkill_five_times
 set_tests_properties(cli.sigkill_five_times PROPERTIES PASS_REGULAR_EXPRESSION "1 passed, 0 failed" TIMEOUT 400)
 add_test(NAME cli.checkpoint_damage
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/cli_checkpoint.sh $<TARGET_FILE:sonodem> ${FLYASH} ${CMAKE_CURRENT_BINARY_DIR}/cli_checkpoint)
-set_tests_properties(cli.checkpoint_damage PROPERTIES PASS_REGULAR_EXPRESSION "12 passed, 0 failed" TIMEOUT 300)
+set_tests_properties(cli.checkpoint_damage PROPERTIES PASS_REGULAR_EXPRESSION "14 passed, 0 failed" TIMEOUT 300)
 add_test(NAME cli.volume_outputs_run
   COMMAND sonodem run ${FLYASH} -q -o ${CMAKE_CURRENT_BINARY_DIR}/vtk_run --set run.t_end=0.004 --set output.vtk_interval=0.001
           --set output.interval=0.001 --set volume.count=300)

@@ -50,13 +50,18 @@ class Volume:
         self._run = _sonodem.VolumeRun.start(case, str(dir))
 
     @classmethod
-    def resume(cls, dir):
-        """Continues the run in dir (from `sonodem run`, `sonodem resume` or save()) from its checkpoint."""
+    def resume(cls, dir, t_end=None):
+        """Continues the run in dir (from `sonodem run`, `sonodem resume` or save()) from its checkpoint.
+
+        t_end [s]: continue to this run.t_end instead of the case's (extends a finished run, as
+        `sonodem resume DIR --t-end T`; case.toml is rewritten with it).
+        """
         dir = Path(dir)
         if not (dir / "checkpoint.bin").exists():
             raise _sonodem.ConfigError(f"'{dir}' holds no checkpoint.bin: not a volume run directory")
         case = _sonodem.Case.load(str(dir / "case.toml"))
-        return cls(None, _run=_sonodem.VolumeRun.resume(case, str(dir)))
+        t_end = "" if t_end is None else repr(float(t_end))
+        return cls(None, _run=_sonodem.VolumeRun.resume(case, str(dir), t_end))
 
     def run(self, until=None, callback=None, every=None, progress=None):
         """Steps to simulated time `until` [s] (default and at most: run.t_end).

@@ -45,7 +45,7 @@ pyb::cpp_function view_of(const std::vector<T> Particles::*member) {
 void bind_volume(pyb::module_& m) {
   pyb::class_<VolumeRun>(m, "VolumeRun")
       .def_static("start", &VolumeRun::start, pyb::arg("case"), pyb::arg("dir"))
-      .def_static("resume", &VolumeRun::resume, pyb::arg("case"), pyb::arg("dir"))
+      .def_static("resume", &VolumeRun::resume, pyb::arg("case"), pyb::arg("dir"), pyb::arg("t_end") = "")
       .def("advance", &advance, pyb::arg("target_step"), pyb::arg("max_wall_s") = 0.1)
       .def("checkpoint", [](VolumeRun& r) {
         pyb::gil_scoped_release release;

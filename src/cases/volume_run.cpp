@@ -26,6 +26,11 @@ namespace fs = std::filesystem;
 
 namespace {
 
+std::uint64_t case_hash_without_t_end(CaseDef def) {
+  def.run.t_end.reset();
+  return fnv1a_hash(resolved_case_toml(def));
+}
+
 volatile std::sig_atomic_t g_signal = 0;
 extern "C" void on_signal(int s) { g_signal = s; }
 
@@ -49,7 +54,8 @@ class SignalGuard {  // installs the handlers for the duration of a run
 }  // namespace
 
 VolumeRun::VolumeRun(const CaseDef& d, const VolumeRunOptions& opt)
-    : def_(d), dir_(opt.dir), case_text_(resolved_case_toml(d)), sim_(make_volume_simulation(d)),
+    : def_(d), dir_(opt.dir), case_text_(resolved_case_toml(d)), case_hash_(case_hash_without_t_end(d)),
+      sim_(make_volume_simulation(d)),
       total_steps_(static_cast<std::int64_t>(std::ceil(d.t_end() / sim_.dt() - 1e-9))),
       last_checkpoint_(std::chrono::steady_clock::now()),
       serial_(opt.comm ? nullptr : std::make_unique<SerialComm>()),
@@ -83,9 +89,10 @@ std::unique_ptr<VolumeRun> VolumeRun::start(const CaseDef& def, const fs::path& 
   return start_ranks(def, opt);
 }
 
-std::unique_ptr<VolumeRun> VolumeRun::resume(const CaseDef& def, const fs::path& dir) {
+std::unique_ptr<VolumeRun> VolumeRun::resume(const CaseDef& def, const fs::path& dir, const std::string& t_end) {
   VolumeRunOptions opt;
   opt.dir = dir;
+  opt.t_end = t_end;
   return resume_ranks(def, opt);
 }
 
@@ -102,9 +109,30 @@ std::unique_ptr<VolumeRun> VolumeRun::start_ranks(const CaseDef& def, const Volu
 }
 
 std::unique_ptr<VolumeRun> VolumeRun::resume_ranks(const CaseDef& def, const VolumeRunOptions& opt) {
-  std::unique_ptr<VolumeRun> run(new VolumeRun(def, opt));
-  read_checkpoint(opt.dir / "checkpoint.bin", run->sim_, run->strategy(), *run->outputs_, fnv1a_hash(run->case_text_));
+  CaseDef extended = def;
+  if (!opt.t_end.empty()) {
+    try {
+      apply_override(extended, "run.t_end=" + opt.t_end);
+      validate(extended);
+    } catch (const ConfigError& e) {
+      throw ConfigError(fmt::format("--t-end: {}", e.what()));
+    }
+  }
+  std::unique_ptr<VolumeRun> run(new VolumeRun(extended, opt));
+  // Checkpoints written before the hash left out run.t_end hold that of the whole case.toml.
+  read_checkpoint(opt.dir / "checkpoint.bin", run->sim_, run->strategy(), *run->outputs_, run->case_hash_,
+                  fnv1a_hash(resolved_case_toml(def)));
   if (run->share_) run->strategy().keep_own_contacts();
+  if (opt.t_end.empty()) return run;
+  const double t = run->sim_.time(), ticks = static_cast<double>(run->sim_.counters().steps);
+  if (static_cast<double>(run->total_steps_) < ticks)
+    throw ConfigError(fmt::format("--t-end = {} s: the run in '{}' is at t = {:.9g} s already; accepted: at least that",
+                                  opt.t_end, opt.dir.string(), t));
+  if (run->comm_->root()) {  // atomically: the checkpoint matches either text
+    const fs::path tmp = opt.dir / "case.toml.tmp";
+    std::ofstream(tmp) << run->case_text_;
+    fs::rename(tmp, opt.dir / "case.toml");
+  }
   return run;
 }
 
@@ -126,8 +154,8 @@ void VolumeRun::step() {
 // process would write.
 void VolumeRun::checkpoint() {
   const fs::path file = dir_ / "checkpoint.bin";
-  if (!share_) return write_checkpoint(file, sim_, strategy(), *outputs_, fnv1a_hash(case_text_));
-  write_rank_checkpoint(file, sim_, strategy(), *outputs_, fnv1a_hash(case_text_), *comm_);
+  if (!share_) return write_checkpoint(file, sim_, strategy(), *outputs_, case_hash_);
+  write_rank_checkpoint(file, sim_, strategy(), *outputs_, case_hash_, *comm_);
 }
 
 void VolumeRun::write_info(const std::string& status) {
@@ -246,7 +274,8 @@ int resume_volume(const CaseDef& def, const VolumeRunOptions& opt) {
   const auto run = VolumeRun::resume_ranks(def, opt);
   if (run->complete()) {
     if (run->comm().root())
-      fmt::print("the run in {} is already complete (t = {:g} s)\n", opt.dir.string(), run->sim().time());
+      fmt::print("the run in {} is already complete (t = {:g} s; `sonodem resume {} --t-end T` continues it to T)\n",
+                 opt.dir.string(), run->sim().time(), opt.dir.string());
     return 0;
   }
   if (!opt.quiet && run->comm().root())

@@ -28,6 +28,9 @@ struct VolumeRunOptions {
   // The ranks that run it together (src/parallel/comm.hpp); nullptr: this process alone.
   Comm* comm = nullptr;
   std::array<int, 3> bricks{0, 0, 0};  // brick grid for the ranks; zeros: chosen from the rank count
+  // Resuming: continue to this run.t_end [s] (as written, validated as the key) instead of the
+  // case's, so that a finished run can be extended; case.toml is rewritten with it. "": the case's.
+  std::string t_end;
 };
 
 class VolumeRun {
@@ -35,8 +38,10 @@ class VolumeRun {
   // A fresh run in dir: writes case.toml, removes an earlier checkpoint and snapshots, writes
   // the t = 0 rows.
   static std::unique_ptr<VolumeRun> start(const CaseDef& def, const std::filesystem::path& dir);
-  // Continues the run in dir from its checkpoint.bin; def is the run's own case.toml.
-  static std::unique_ptr<VolumeRun> resume(const CaseDef& def, const std::filesystem::path& dir);
+  // Continues the run in dir from its checkpoint.bin; def is the run's own case.toml; t_end: see
+  // VolumeRunOptions.
+  static std::unique_ptr<VolumeRun> resume(const CaseDef& def, const std::filesystem::path& dir,
+                                           const std::string& t_end = "");
   // The same on the ranks of opt.comm (every rank calls it; rank 0 writes the files).
   static std::unique_ptr<VolumeRun> start_ranks(const CaseDef& def, const VolumeRunOptions& opt);
   static std::unique_ptr<VolumeRun> resume_ranks(const CaseDef& def, const VolumeRunOptions& opt);
@@ -66,6 +71,9 @@ class VolumeRun {
   CaseDef def_;
   std::filesystem::path dir_;
   std::string case_text_;  // resolved case.toml
+  // What a checkpoint belongs to: the hash of the resolved case without run.t_end, which does not
+  // change the run's path up to a time before it (a run can be extended).
+  std::uint64_t case_hash_;
   Simulation sim_;
   std::int64_t total_steps_;
   std::unique_ptr<VolumeOutputs> outputs_;

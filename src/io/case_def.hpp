@@ -180,6 +180,11 @@ void check_verlet_step(const CaseDef& def, double smallest_radius_m, double dens
 // averaged one (its steps are whole periods).
 double time_step(const CaseDef& def);
 
+// The keys def sets to a value other than their default that it does not use (another scheme,
+// case type or model: case_unused.cpp), each as "key = value has no effect: why". Not an error (a
+// base file may serve several schemes through --set); the command line prints them as warnings.
+std::vector<std::string> unused_keys(const CaseDef& def);
+
 // Markdown table of every key (for `sonodem keys` and docs/configuration.md).
 std::string describe_keys_markdown();
 // The case as a complete TOML file, every key with its resolved value (run directories keep it,

@@ -67,7 +67,7 @@ std::string header_bytes(std::uint64_t payload_bytes, std::uint64_t case_hash) {
 // The file's header checked (magic, size, version, byte order, payload size) and its CRC-32
 // taken in 1 MiB reads, then the case hash: the file is never held whole. Returns the payload's
 // size in bytes; the payload is the kHeaderSize bytes on, followed by the CRC.
-std::uint64_t verified_payload(const fs::path& file, std::uint64_t case_hash) {
+std::uint64_t verified_payload(const fs::path& file, std::uint64_t case_hash, std::uint64_t earlier_hash) {
   const std::string name = file.string();
   std::error_code ec;
   const std::uint64_t size = fs::file_size(file, ec);
@@ -106,7 +106,7 @@ std::uint64_t verified_payload(const fs::path& file, std::uint64_t case_hash) {
     throw CheckpointError(fmt::format("no readable checkpoint '{}'", name));
   if (stored != actual)
     throw CheckpointError(fmt::format("checkpoint '{}' is corrupted: CRC-32 {:08x}, stored {:08x}", name, actual, stored));
-  if (load_at<std::uint64_t>(header, 32) != case_hash)
+  if (const auto stored_hash = load_at<std::uint64_t>(header, 32); stored_hash != case_hash && stored_hash != earlier_hash)
     throw CheckpointError(fmt::format("checkpoint '{}' belongs to another case than the run's case.toml", name));
   return payload;
 }
@@ -204,8 +204,8 @@ CheckpointFrame checkpoint_frame(const Simulation& sim, const std::vector<std::u
 // neighbour-list entries are read last, after the strategy's block has given the rows this
 // process keeps: under MPI each rank reads only its own rows' entries.
 void read_checkpoint(const fs::path& file, Simulation& sim, VerletCellStrategy& strategy, VolumeOutputs& outputs,
-                     std::uint64_t case_hash) {
-  const std::uint64_t payload = verified_payload(file, case_hash);
+                     std::uint64_t case_hash, std::uint64_t earlier_hash) {
+  const std::uint64_t payload = verified_payload(file, case_hash, earlier_hash);
   std::vector<char> buffer(std::size_t{1} << 20);
   std::ifstream in;
   in.rdbuf()->pubsetbuf(buffer.data(), static_cast<std::streamsize>(buffer.size()));

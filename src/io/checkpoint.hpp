@@ -36,9 +36,10 @@ void write_checkpoint(const std::filesystem::path& file, const Simulation& sim, 
                       VolumeOutputs& outputs, std::uint64_t case_hash);
 
 // Restores into a simulation made from the same case; throws CheckpointError, before anything in
-// the run directory is changed, on a damaged, foreign or mismatched file.
+// the run directory is changed, on a damaged, foreign or mismatched file. The file's case hash
+// must be case_hash or earlier_hash (checkpoints written before the hash left out run.t_end).
 void read_checkpoint(const std::filesystem::path& file, Simulation& sim, VerletCellStrategy& strategy,
-                     VolumeOutputs& outputs, std::uint64_t case_hash);
+                     VolumeOutputs& outputs, std::uint64_t case_hash, std::uint64_t earlier_hash);
 
 // The file of write_checkpoint in parts, for writers that place the neighbour list's entries
 // themselves (the ranks of an MPI run, src/parallel/rank_checkpoint.cpp): `head` (the file header

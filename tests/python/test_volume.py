@@ -69,6 +69,22 @@ def test_sonodem_interrupted_then_python_resume(cli, reference, tmp_path):
     assert done.complete and done.state_hash() == sim.state_hash()
 
 
+def test_a_finished_run_extended_is_the_longer_run(tmp_path):
+    """Volume.resume(dir, t_end=T) continues a finished run to T (`sonodem resume DIR --t-end T`)."""
+    base = [kv for kv in SHORT_VOLUME if not kv.startswith(("run.t_end=", "output.vtk_interval="))]
+    case = lambda t_end: sonodem.Case.load(str(FLYASH), base + [f"run.t_end={t_end}", "output.vtk_interval=0"])
+    sonodem.Volume(case(0.003), tmp_path / "short").run(progress=False)
+    longer = sonodem.Volume(case(0.006), tmp_path / "long").run(progress=False)
+    extended = sonodem.Volume.resume(tmp_path / "short", t_end=0.006)
+    assert not extended.complete
+    extended.run(progress=False)
+    assert extended.complete and extended.state_hash() == longer.state_hash()
+    for f in ("timeseries.csv", "case.toml"):
+        assert (tmp_path / "short" / f).read_bytes() == (tmp_path / "long" / f).read_bytes(), f
+    with pytest.raises(sonodem.ConfigError, match="at t = 0.006 s already"):
+        sonodem.Volume.resume(tmp_path / "short", t_end=0.004)
+
+
 def test_views_are_read_only_and_not_copies(tmp_path):
     sim = sonodem.Volume(short_case())
     x, y, z = sim.positions

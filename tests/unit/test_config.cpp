@@ -163,3 +163,30 @@ TEST(Config, EveryKeyAppearsInACommentedExample) {
     EXPECT_TRUE(found) << key << " appears in no example";
   }
 }
+
+// Keys given for another scheme, case type or model are named (the command line warns), and the
+// examples, also with the settings their comments recommend, set none.
+TEST(Config, UnusedKeysAreNamedWithWhy) {
+  const std::string volume = SONODEM_SOURCE_DIR "/examples/flyash/142dB_2664_a432.toml";
+  const auto unused = unused_keys(load_case(volume, {"integrator.phase_points=8", "pair.radius_1=2e-6"}));
+  ASSERT_EQ(unused.size(), 2u);
+  EXPECT_NE(unused[0].find("integrator.phase_points = 8 has no effect: it applies to integrator.scheme = \"averaged\""),
+            std::string::npos) << unused[0];
+  EXPECT_NE(unused[1].find("pair.radius_1"), std::string::npos) << unused[1];
+  const auto no_passes = unused_keys(load_case(volume, {"integrator.scheme=averaged", "integrator.corrections=0",
+                                                        "integrator.corrector_reach=0.3"}));
+  ASSERT_EQ(no_passes.size(), 1u);
+  EXPECT_NE(no_passes[0].find("integrator.corrections = 0"), std::string::npos) << no_passes[0];
+  EXPECT_EQ(unused_keys(load_case(volume, {"wake.enabled=false", "radiation_pressure.enabled=true",
+                                           "wake.cutoff_factor=400"})), std::vector<std::string>{});
+  const std::vector<std::string> recommended{
+      "wake.tangential=oseen", "integrator.scheme=averaged", "integrator.predictor=history", "integrator.corrections=2",
+      "integrator.span_max_periods=16", "integrator.span_tolerance=0.3", "integrator.phase_points=8",
+      "integrator.close_pair_sweep=0.4", "integrator.corrector_reach=0.3"};
+  for (const auto& entry : std::filesystem::recursive_directory_iterator(SONODEM_SOURCE_DIR "/examples")) {
+    if (entry.path().extension() != ".toml") continue;
+    const CaseDef def = load_case(entry.path());
+    EXPECT_EQ(unused_keys(def), std::vector<std::string>{}) << entry.path();
+    if (!def.is_pair()) EXPECT_EQ(unused_keys(load_case(entry.path(), recommended)), std::vector<std::string>{}) << entry.path();
+  }
+}
