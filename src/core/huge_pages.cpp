@@ -7,6 +7,14 @@
 // aligned and advised; everything else goes to malloc as before. Every block is freed with free(),
 // so the replaced operator delete needs to know nothing of the block. The contents, and so every
 // result, are the same; only where the kernel maps them changes.
+//
+// The same programs fix glibc's mmap threshold at 1 MiB. By default glibc raises it to the size of
+// the largest mapped block freed so far (up to 32 MiB), and from then on blocks below it come from
+// the heap, whose freed pages stay resident and are reused piecemeal: the peak resident set then
+// depended on the order of a run's allocations and frees. 20 periods of a 10^5-particle averaged
+// run resumed at 0.53 s peaked at 350 to 530 MB from one run to the next; fixed, at 364 MB in
+// every run (docs/performance.md).
+#include <malloc.h>
 #include <sys/mman.h>
 
 #include <cstddef>
@@ -18,6 +26,9 @@ constexpr std::size_t kHugePage = std::size_t{2} << 20;
 constexpr std::size_t kAdviseFrom = std::size_t{4} << 20;
 
 std::size_t round_up(std::size_t bytes, std::size_t to) { return (bytes + to - 1) / to * to; }
+
+constexpr int kMmapThreshold = 1 << 20;  // [bytes]
+[[maybe_unused]] const int kMmapThresholdSet = mallopt(M_MMAP_THRESHOLD, kMmapThreshold);
 
 void* allocate(std::size_t bytes, std::size_t alignment = 0) {
   void* p = nullptr;
