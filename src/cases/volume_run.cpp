@@ -130,7 +130,13 @@ std::unique_ptr<VolumeRun> VolumeRun::resume_ranks(const CaseDef& def, const Vol
                                   opt.t_end, opt.dir.string(), t));
   if (run->comm_->root()) {  // atomically: the checkpoint matches either text
     const fs::path tmp = opt.dir / "case.toml.tmp";
-    std::ofstream(tmp) << run->case_text_;
+    std::ofstream out(tmp);
+    out << run->case_text_;
+    out.close();
+    if (!out) {
+      fs::remove(tmp);
+      throw std::runtime_error(fmt::format("cannot write '{}': case.toml is left as it was", tmp.string()));
+    }
     fs::rename(tmp, opt.dir / "case.toml");
   }
   return run;
