@@ -2,7 +2,9 @@
 // for a fixed number of steps after its first neighbour build; prints a CSV row with
 // particle-steps per second, wake pair evaluations per second and the phase times; on stderr the
 // peak resident set and the neighbour list's size (bench/memory.sh reads them).
-// Usage: volume_scaling CASE.toml N STEPS [key=value ...]
+// Usage: volume_scaling CASE.toml N [WARMUP+]STEPS [key=value ...]
+// WARMUP steps run untimed after the first build: the cost of a later window of the run, so that
+// two sizes compare at the same stage of their arrangement (the first periods cost less).
 #include <fmt/format.h>
 #include <omp.h>
 #include <sys/resource.h>
@@ -21,7 +23,7 @@ using namespace sonodem;
 
 int main(int argc, char** argv) {
   if (argc < 4) {
-    fmt::print(stderr, "usage: volume_scaling CASE.toml N STEPS [key=value ...]\n");
+    fmt::print(stderr, "usage: volume_scaling CASE.toml N [WARMUP+]STEPS [key=value ...]\n");
     return 2;
   }
   std::vector<std::string> sets{std::string("volume.count=") + argv[2], "run.t_end=1"};
@@ -32,7 +34,11 @@ int main(int argc, char** argv) {
     Simulation sim = make_volume_simulation(def);
     sim.step();  // first build
     const double setup = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_setup).count();
-    const auto steps = std::atol(argv[3]);
+    const std::string steps_arg = argv[3];
+    const auto plus = steps_arg.find('+');
+    const long warmup = plus == std::string::npos ? 0 : std::atol(steps_arg.substr(0, plus).c_str());
+    const long steps = std::atol(plus == std::string::npos ? argv[3] : argv[3] + plus + 1);
+    for (long k = 0; k < warmup; ++k) sim.step();
     const auto evals0 = sim.counters().pair_evaluations;
     const auto builds0 = sim.counters().neighbour_builds;
     const PhaseTimes before = sim.phase_times();
