@@ -71,6 +71,13 @@ add_test(NAME cli.unused_key_warns COMMAND sonodem run ${EX} --set volume.count=
          -o ${CMAKE_CURRENT_BINARY_DIR}/cli_unused_key)
 set_tests_properties(cli.unused_key_warns PROPERTIES PASS_REGULAR_EXPRESSION
   "warning: integrator.phase_points = 8 has no effect: it applies to integrator.scheme = \"averaged\".*warning: volume.count = 500 has no effect: it applies to volume cases.*agglomeration time: 14\\.6")
+# The end-of-run table says how many particles the averaged scheme's last step treated as close
+# pairs and evaluated (spans): late in a run these set the cost (docs/performance.md).
+add_test(NAME cli.averaged_end_summary COMMAND sonodem run ${PROJECT_SOURCE_DIR}/examples/flyash/145dB_333_a720.toml
+         --set run.t_end=0.01 --set output.vtk_interval=0 --set integrator.scheme=averaged
+         --set integrator.span_max_periods=16 -o ${CMAKE_CURRENT_BINARY_DIR}/cli_averaged_end_summary)
+set_tests_properties(cli.averaged_end_summary PROPERTIES PASS_REGULAR_EXPRESSION
+  "averaged integrator, last step: [0-9]+ close-pair members \\([0-9.]+ % of the particles, evaluated at 3 sub-points per phase interval\\); [0-9.]+ % evaluated, [0-9.]+ % integrated")
 add_test(NAME cli.missing_file COMMAND sonodem run ${PROJECT_SOURCE_DIR}/no/such/case.toml)
 set_tests_properties(cli.missing_file PROPERTIES PASS_REGULAR_EXPRESSION "cannot open case file")
 add_test(NAME cli.version COMMAND sonodem --version)

@@ -172,7 +172,8 @@ void VolumeRun::write_info(const std::string& status) {
 namespace {
 
 // Rates over this process's part of the run (a resumed run's counters include earlier parts).
-void print_timing(const Simulation& sim, double wall_s, std::int64_t steps_run, std::uint64_t pairs_run, std::size_t n) {
+void print_timing(const Simulation& sim, double wall_s, std::int64_t steps_run, std::uint64_t pairs_run, std::size_t n,
+                  bool one_process) {
   const auto& t = sim.phase_times();
   double sum = 0.0;
   for (double s : t.seconds) sum += s;
@@ -190,6 +191,8 @@ void print_timing(const Simulation& sim, double wall_s, std::int64_t steps_run, 
              sim.counters().neighbour_builds,
              verlet ? fmt::format(" (and {} rows renewed in this run instead)", verlet->renewals()) : "", nl.entries(),
              static_cast<double>(nl.entries()) / static_cast<double>(std::max<std::size_t>(1, sim.particles().size())));
+  // Under MPI the integrator's view is its own rows'.
+  if (const std::string s = sim.integrator().end_summary(); one_process && !s.empty()) fmt::print(stderr, "{}\n", s);
 }
 
 int drive(VolumeRun& run, const VolumeRunOptions& opt) {
@@ -249,7 +252,8 @@ int drive(VolumeRun& run, const VolumeRunOptions& opt) {
   const int peak_kib = comm.max(static_cast<int>(std::min<long>(usage.ru_maxrss, INT_MAX)));
   const std::int64_t steps_run = sim.counters().steps - first_step;
   if (!quiet) {
-    print_timing(sim, wall, steps_run, sim.counters().pair_evaluations - first_pairs, sim.particles().size());
+    print_timing(sim, wall, steps_run, sim.counters().pair_evaluations - first_pairs, sim.particles().size(),
+                 comm.size() == 1);
     fmt::print(stderr, "loop CPU time: {:.2f} s on the busiest rank, {:.2f} s over all {} rank(s)\n", cpu_max_ms * 1e-3,
                static_cast<double>(cpu_sum_ms) * 1e-3, comm.size());
     fmt::print(stderr, "peak resident memory: {:.0f} MiB{}, {:.2f} KiB per particle of the {} at the start\n",

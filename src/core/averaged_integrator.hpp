@@ -63,6 +63,9 @@ class AveragedIntegrator final : public Integrator {
   std::vector<ContactPair> contacts(const Simulation& sim, double* first_contact_s) override;
   void save(std::ostream& out, const Simulation& sim) const override;
   void load(std::istream& in, Simulation& sim) override;
+  // The last step's close-pair members and, with spans, the particles it evaluated (of this
+  // process's view: under MPI, its own rows' part).
+  std::string end_summary() const override;
 
   const AveragedParams& params() const { return params_; }
   std::int64_t steps() const { return steps_; }

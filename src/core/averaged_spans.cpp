@@ -1,6 +1,8 @@
 // The period-averaged integrator's per-particle effect spans (docs/averaged.md 3,
 // effect_spans.hpp): which particles a step evaluates, integrates or lets coast, and what each
 // keeps for the steps to come.
+#include <fmt/format.h>
+
 #include "core/averaged_integrator.hpp"
 #include "core/averaged_phase.hpp"
 #include "core/simulation.hpp"
@@ -59,6 +61,22 @@ void AveragedIntegrator::keep_effects(const Simulation& sim) {
     for (std::size_t k = 0; k < nq * kPerPhase; ++k) far[k] = static_cast<float>(base[k] - (k % 6 == 5 ? body : 0.0));
     return far.data();
   });
+}
+
+// Late in a volume run most particles are close-pair members (74 % of 10^5 particles at 1 s,
+// 22 % at the start): what the step costs and holds then (docs/performance.md).
+std::string AveragedIntegrator::end_summary() const {
+  const std::size_t n = close_.particles();
+  if (n == 0) return {};
+  auto percent = [n](std::size_t k) { return 100.0 * static_cast<double>(k) / static_cast<double>(n); };
+  const std::size_t members = close_.members().size();
+  std::string s = fmt::format("averaged integrator, last step: {} close-pair members ({:.1f} % of the particles, "
+                              "evaluated at {} sub-points per phase interval)",
+                              members, percent(members), params_.close_pairs.points);
+  if (spans_.enabled())
+    s += fmt::format("; {:.1f} % evaluated, {:.1f} % integrated (effect spans; the others coast)",
+                     percent(spans_.active_count()), percent(integrated_.size()));
+  return s;
 }
 
 }  // namespace sonodem

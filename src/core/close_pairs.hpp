@@ -40,6 +40,7 @@ class ClosePairs {
   // (-1: none).
   const std::vector<std::uint32_t>& members() const { return members_; }
   std::int64_t slot(std::size_t i) const { return slot_[i]; }
+  std::size_t particles() const { return slot_.size(); }  // of the last select
   std::uint64_t pairs() const { return list_.entries(); }
   // Whether j is a close partner of i (at any image; i's row is read, so i must be a row this
   // process holds).

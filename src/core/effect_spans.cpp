@@ -70,6 +70,7 @@ void EffectSpans::begin_step(const Particles& p, const NeighbourList& rows, cons
   }
   rows_ = &rows;
   const auto active = static_cast<std::size_t>(std::count(active_.begin(), active_.end(), 1));
+  active_count_ = active;
   all_active_ = active == n;
   copied_ = !all_active_ && static_cast<double>(active) < kCopyBelow * static_cast<double>(n);
   if (copied_)

@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <iosfwd>
 #include <memory>
+#include <string>
 #include <string_view>
 #include <vector>
 
@@ -34,6 +35,8 @@ class Integrator {
   // after the rest of the simulation is restored.
   virtual void save(std::ostream&, const Simulation&) const {}
   virtual void load(std::istream&, Simulation&) {}
+  // What the last step's cost depended on, one line for the end-of-run table ("": nothing to say).
+  virtual std::string end_summary() const { return {}; }
 };
 
 // "exponential" and "verlet": every acoustic period resolved in steps of dt.
