@@ -30,7 +30,7 @@ struct VolumeRunOptions {
   std::array<int, 3> bricks{0, 0, 0};  // brick grid for the ranks; zeros: chosen from the rank count
   // Resuming: continue to this run.t_end [s] (as written, validated as the key) instead of the
   // case's, so that a finished run can be extended; case.toml is rewritten with it. "": the case's.
-  std::string t_end;
+  std::string t_end{};
 };
 
 class VolumeRun {

@@ -187,6 +187,8 @@ TEST(Config, UnusedKeysAreNamedWithWhy) {
     if (entry.path().extension() != ".toml") continue;
     const CaseDef def = load_case(entry.path());
     EXPECT_EQ(unused_keys(def), std::vector<std::string>{}) << entry.path();
-    if (!def.is_pair()) EXPECT_EQ(unused_keys(load_case(entry.path(), recommended)), std::vector<std::string>{}) << entry.path();
+    if (!def.is_pair()) {
+      EXPECT_EQ(unused_keys(load_case(entry.path(), recommended)), std::vector<std::string>{}) << entry.path();
+    }
   }
 }
