@@ -39,6 +39,7 @@ int main(int argc, char** argv) {
     const long warmup = plus == std::string::npos ? 0 : std::atol(steps_arg.substr(0, plus).c_str());
     const long steps = std::atol(plus == std::string::npos ? argv[3] : argv[3] + plus + 1);
     for (long k = 0; k < warmup; ++k) sim.step();
+    const auto ticks0 = sim.counters().steps;  // resolved steps, or periods of the averaged scheme
     const auto evals0 = sim.counters().pair_evaluations;
     const auto builds0 = sim.counters().neighbour_builds;
     const PhaseTimes before = sim.phase_times();
@@ -60,6 +61,7 @@ int main(int argc, char** argv) {
     rusage usage{};
     getrusage(RUSAGE_SELF, &usage);
     const auto n = static_cast<double>(std::max<std::size_t>(1, sim.particles().size()));
+    fmt::print(stderr, "ticks_per_step={:.3f} ", static_cast<double>(sim.counters().steps - ticks0) / static_cast<double>(std::max(1L, steps)));
     fmt::print(stderr, "peak_rss_kib={} list_entries_per_particle={:.1f} list_capacity_bytes_per_particle={:.1f}\n",
                usage.ru_maxrss, static_cast<double>(sim.neighbour_list().entries()) / n,
                static_cast<double>(sim.neighbour_list().bytes()) / n);
