@@ -48,8 +48,7 @@ class EffectSpans {
   // The effects of the others are extrapolated to the step's middle period.
   void begin_step(const Particles& p, const NeighbourList& rows, const ClosePairs& close, int periods);
   bool active(std::size_t i) const { return active_[i] != 0; }
-  // The particles of this step and how many of them are evaluated.
-  std::size_t step_particles() const { return active_.size(); }
+  // How many particles this step evaluates.
   std::size_t active_count() const { return active_count_; }
   // What an evaluation of this step reads: a list and the flags of its rows to evaluate
   // (EffectContext::rows; null: every row). Every particle active: `rows` itself. Fewer than
