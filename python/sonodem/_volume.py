@@ -60,7 +60,8 @@ class Volume:
         if not (dir / "checkpoint.bin").exists():
             raise _sonodem.ConfigError(f"'{dir}' holds no checkpoint.bin: not a volume run directory")
         case = _sonodem.Case.load(str(dir / "case.toml"))
-        t_end = "" if t_end is None else repr(float(t_end))
+        # As text, validated as run.t_end is: a bad value gets the CLI's ConfigError, key and range named.
+        t_end = "" if t_end is None else str(t_end)
         return cls(None, _run=_sonodem.VolumeRun.resume(case, str(dir), t_end))
 
     def run(self, until=None, callback=None, every=None, progress=None):

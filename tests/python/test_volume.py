@@ -83,6 +83,10 @@ def test_a_finished_run_extended_is_the_longer_run(tmp_path):
         assert (tmp_path / "short" / f).read_bytes() == (tmp_path / "long" / f).read_bytes(), f
     with pytest.raises(sonodem.ConfigError, match="at t = 0.006 s already"):
         sonodem.Volume.resume(tmp_path / "short", t_end=0.004)
+    with pytest.raises(sonodem.ConfigError, match="run.t_end = nan is not a finite number"):
+        sonodem.Volume.resume(tmp_path / "short", t_end=float("nan"))
+    with pytest.raises(sonodem.ConfigError, match="--t-end: .*expected a number"):
+        sonodem.Volume.resume(tmp_path / "short", t_end="abc")
 
 
 def test_views_are_read_only_and_not_copies(tmp_path):
